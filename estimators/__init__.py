@@ -1,0 +1,12 @@
+"""lmatt estimators: pure numpy/scipy analysis code.
+
+This package never imports mujoco, rerun, trimesh or ``lmatt_sim`` (enforced by
+``tests/test_layering.py``).  Public entry points:
+
+* :func:`estimators.attitude.estimate_attitude` — the 68-FM-125 attitude processor;
+* :mod:`estimators.conventions` — frames, attitude angles, RR gimbal angles, gravity;
+* :class:`estimators.ephemeris.Ephemeris` — six-point Lagrange ephemeris;
+* :mod:`estimators.kepler` — two-body propagation.
+"""
+
+__all__ = ["attitude", "conventions", "ephemeris", "kepler"]
