@@ -1,0 +1,103 @@
+"""Tabulated ephemeris with vectorised six-point Lagrange interpolation.
+
+68-FM-125 requires "a six-point CM ephemeris in selenographic coordinates".  A query time
+t with t_i ≤ t < t_{i+1} is interpolated through the six samples i−2 … i+3, so it needs
+at least three samples on each side: the interpolable span is [t_2, t_{N−3}] (at the
+right end the window is the last six samples).  Times outside the span are an error,
+never extrapolated.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["Ephemeris", "OutOfSpanError", "lagrange_interpolate", "LAGRANGE_POINTS"]
+
+LAGRANGE_POINTS = 6
+
+
+class OutOfSpanError(ValueError):
+    """Raised when a query time lies outside the interpolable span."""
+
+
+def lagrange_interpolate(t_nodes: NDArray, y_nodes: NDArray, t: NDArray) -> NDArray:
+    """Six-point Lagrange interpolation, vectorised over query times.
+
+    Parameters
+    ----------
+    t_nodes : (N,) strictly increasing sample times, N ≥ 6.
+    y_nodes : (N, d) samples.
+    t : (M,) query times inside ``[t_nodes[2], t_nodes[N-3]]``.
+
+    Returns (M, d).
+    """
+    t_nodes = np.asarray(t_nodes, dtype=float)
+    y_nodes = np.asarray(y_nodes, dtype=float)
+    t = np.asarray(t, dtype=float)
+    n = t_nodes.size
+    i = np.searchsorted(t_nodes, t, side="right") - 1
+    j0 = np.clip(i - (LAGRANGE_POINTS // 2 - 1), 0, n - LAGRANGE_POINTS)
+    idx = j0[:, None] + np.arange(LAGRANGE_POINTS)             # (M, 6)
+    tn = t_nodes[idx]                                           # (M, 6)
+    d = t[:, None] - tn                                         # t − t_m
+    diff = tn[:, :, None] - tn[:, None, :]                      # t_k − t_m
+    eye = np.eye(LAGRANGE_POINTS, dtype=bool)
+    diff[:, eye] = 1.0
+    num = np.broadcast_to(d[:, None, :], diff.shape).copy()
+    num[:, eye] = 1.0
+    # L_k(t) = Π_{m≠k} (t − t_m) / (t_k − t_m)
+    L = np.prod(num, axis=2) / np.prod(diff, axis=2)            # (M, 6)
+    return np.einsum("mk,mkd->md", L, y_nodes[idx])
+
+
+@dataclass(frozen=True)
+class Ephemeris:
+    """Positions ``r_m`` (N, 3) at times ``t_s`` (N,), in the frame named by ``frame``.
+
+    Raises ``ValueError`` (with the shapes received) on malformed tables.
+    """
+
+    t_s: NDArray[np.float64]
+    r_m: NDArray[np.float64]
+    frame: str = "selenographic"
+    _span: tuple[float, float] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        t = np.array(self.t_s, dtype=float)
+        r = np.array(self.r_m, dtype=float)
+        if t.ndim != 1 or r.shape != (t.size, 3):
+            raise ValueError(f"ephemeris needs t_s (N,) and r_m (N, 3); got {t.shape} and {r.shape}")
+        if t.size < LAGRANGE_POINTS:
+            raise ValueError(f"ephemeris needs at least {LAGRANGE_POINTS} samples, got {t.size}")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(r))):
+            raise ValueError("ephemeris contains NaN or inf")
+        if np.any(np.diff(t) <= 0):
+            raise ValueError("ephemeris times must be strictly increasing")
+        t.setflags(write=False)
+        r.setflags(write=False)
+        object.__setattr__(self, "t_s", t)
+        object.__setattr__(self, "r_m", r)
+        object.__setattr__(self, "_span", (float(t[2]), float(t[-3])))
+
+    @property
+    def span_s(self) -> tuple[float, float]:
+        """Interpolable span (s): at least three samples on each side of every query."""
+        return self._span
+
+    def covers(self, t_s: ArrayLike) -> NDArray[np.bool_]:
+        """Mask of query times inside :attr:`span_s`."""
+        t = np.asarray(t_s, dtype=float)
+        return (t >= self._span[0]) & (t <= self._span[1])
+
+    def position(self, t_s: ArrayLike) -> NDArray[np.float64]:
+        """Interpolated positions (M, 3) at times (M,); raises :class:`OutOfSpanError`."""
+        t = np.atleast_1d(np.asarray(t_s, dtype=float))
+        bad = ~self.covers(t)
+        if np.any(bad):
+            raise OutOfSpanError(
+                f"{int(bad.sum())} time(s) outside the interpolable ephemeris span "
+                f"[{self._span[0]:.3f}, {self._span[1]:.3f}] s, first {t[bad][0]:.3f} s")
+        return lagrange_interpolate(self.t_s, self.r_m, t)
