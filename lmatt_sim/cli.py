@@ -1,0 +1,130 @@
+"""The ``lmatt`` command line.
+
+Exit codes: 0 success; 2 invalid input (one line per problem on stderr, naming the file
+and key path); 3 the data cannot give an attitude.  Bad input never shows a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from estimators.attitude import ProcessorOptions
+
+from .errors import InputError
+
+__all__ = ["main", "build_parser"]
+
+EXIT_OK, EXIT_INPUT, EXIT_NO_ATTITUDE = 0, 2, 3
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors and exit code 2."""
+
+    def error(self, message: str):  # noqa: D102 - argparse hook
+        self.exit(EXIT_INPUT, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def _positive(kind):
+    def conv(text: str):
+        try:
+            x = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a {kind.__name__}, got {text!r}") from None
+        if not (math.isfinite(x) and x > 0):
+            raise argparse.ArgumentTypeError(f"expected a positive finite number, got {text!r}")
+        return x
+    return conv
+
+
+def _non_negative(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(x) and x >= 0):
+        raise argparse.ArgumentTypeError(f"expected a non-negative finite number, got {text!r}")
+    return x
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="lmatt", description="LM attitude on the lunar surface from rendezvous-radar "
+                "angles (MSC IN 68-FM-125) and related analyses.")
+    from .estimate import version
+    p.add_argument("--version", action="version", version=f"lmatt {version()}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    e = sub.add_parser("estimate", help="estimate the LM attitude from an lmatt-rr-telemetry/1 file",
+                       description="Estimate the LM attitude from rendezvous-radar shaft and trunnion "
+                       "angles (and, in mode II, a gravity vector) in an lmatt-rr-telemetry/1 file.")
+    e.add_argument("file", metavar="FILE.json", help="telemetry file")
+    e.add_argument("--batches", required=True, metavar="RR1[,RR2]",
+                   help="one or two RR batch IDs to process together")
+    e.add_argument("--lm-vector", required=True, metavar="ID",
+                   help="LM position vector to use (e.g. LSD, PGNS, AGS)")
+    e.add_argument("--mode", choices=["I", "II"], default="I",
+                   help="I: all three rotations from RR data (default); II: alpha2, alpha3 from "
+                   "the gravity vector, alpha1 from RR data")
+    e.add_argument("--gravity", metavar="ID", help="gravity vector ID (required for mode II)")
+    e.add_argument("--json", metavar="OUT.json", help="write the result as JSON (atomically)")
+    e.add_argument("--gravity-sigma-mrad", type=_non_negative, default=0.0, metavar="X",
+                   help="mode II: direction uncertainty of the gravity vector, carried into the "
+                   "covariance (default 0: treated as exact)")
+    e.add_argument("--gravity-tolerance-deg", type=_positive(float), default=0.05, metavar="X",
+                   help="two batches: largest allowed angle between gravity vectors (default 0.05)")
+    e.add_argument("--edit-sigma", type=_positive(float), default=4.0, metavar="K",
+                   help="reject frames with residuals beyond K sigma (robustly scaled; default 4)")
+    e.add_argument("--max-iterations", type=_positive(int), default=25, metavar="N",
+                   help="Gauss-Newton iteration limit per editing round (default 25)")
+    e.add_argument("--quiet", action="store_true", help="no summary on stdout")
+    e.set_defaults(func=_cmd_estimate)
+    return p
+
+
+def _cmd_estimate(args) -> int:
+    from .estimate import (EstimateRequest, exit_code, format_summary, result_to_json,
+                           run_estimate)
+    from .fileio import write_text_atomic
+    from .telemetry import load_telemetry
+
+    batches = tuple(b.strip() for b in args.batches.split(",") if b.strip())
+    options = ProcessorOptions(max_iterations=args.max_iterations, edit_sigma=args.edit_sigma,
+                               gravity_tolerance_rad=math.radians(args.gravity_tolerance_deg))
+    req = EstimateRequest(batches, args.lm_vector, args.mode, args.gravity,
+                          args.gravity_sigma_mrad * 1e-3, options)
+    tel = load_telemetry(args.file)
+    res = run_estimate(tel, req)
+    if not args.quiet:
+        print(format_summary(res, req))
+    if not res.converged:
+        print(f"lmatt estimate: {res.status.value}: {res.message}", file=sys.stderr)
+    if args.json:
+        try:
+            write_text_atomic(args.json, json.dumps(result_to_json(res, req), indent=2) + "\n")
+        except OSError as exc:
+            raise InputError(f"--json: cannot write {args.json}: {exc.strerror or exc}") from None
+    return exit_code(res)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``lmatt`` console script; returns the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        return args.func(args)
+    except InputError as exc:
+        for line in exc.problems:
+            print(line, file=sys.stderr)
+        return EXIT_INPUT
+    except SystemExit as exc:  # argparse --help / errors
+        return int(exc.code or 0)
+    except KeyboardInterrupt:
+        print("lmatt: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
