@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["Ephemeris", "OutOfSpanError", "lagrange_interpolate", "LAGRANGE_POINTS"]
+__all__ = ["Ephemeris", "OutOfSpanError", "lagrange_interpolate", "lagrange_weights",
+           "LAGRANGE_POINTS"]
 
 LAGRANGE_POINTS = 6
 
@@ -23,7 +24,22 @@ class OutOfSpanError(ValueError):
     """Raised when a query time lies outside the interpolable span."""
 
 
-def lagrange_interpolate(t_nodes: NDArray, y_nodes: NDArray, t: NDArray) -> NDArray:
+def lagrange_weights(t_nodes: NDArray) -> NDArray:
+    """Barycentric weights of every six-point window of a table, shape (N − 5, 6).
+
+    Row j holds w_k = 1 / Π_{m≠k} (t_k − t_m) over the nodes j … j+5.
+    """
+    t_nodes = np.asarray(t_nodes, dtype=float)
+    n = t_nodes.size
+    idx = np.arange(n - LAGRANGE_POINTS + 1)[:, None] + np.arange(LAGRANGE_POINTS)
+    tn = t_nodes[idx]
+    diff = tn[:, :, None] - tn[:, None, :]                      # t_k − t_m
+    diff[:, np.eye(LAGRANGE_POINTS, dtype=bool)] = 1.0
+    return 1.0 / np.prod(diff, axis=2)
+
+
+def lagrange_interpolate(t_nodes: NDArray, y_nodes: NDArray, t: NDArray,
+                         weights: NDArray | None = None) -> NDArray:
     """Six-point Lagrange interpolation, vectorised over query times.
 
     Parameters
@@ -31,6 +47,7 @@ def lagrange_interpolate(t_nodes: NDArray, y_nodes: NDArray, t: NDArray) -> NDAr
     t_nodes : (N,) strictly increasing sample times, N ≥ 6.
     y_nodes : (N, d) samples.
     t : (M,) query times inside ``[t_nodes[2], t_nodes[N-3]]``.
+    weights : optional :func:`lagrange_weights` of ``t_nodes`` (computed if omitted).
 
     Returns (M, d).
     """
@@ -38,19 +55,25 @@ def lagrange_interpolate(t_nodes: NDArray, y_nodes: NDArray, t: NDArray) -> NDAr
     y_nodes = np.asarray(y_nodes, dtype=float)
     t = np.asarray(t, dtype=float)
     n = t_nodes.size
+    if weights is None:
+        weights = lagrange_weights(t_nodes)
     i = np.searchsorted(t_nodes, t, side="right") - 1
     j0 = np.clip(i - (LAGRANGE_POINTS // 2 - 1), 0, n - LAGRANGE_POINTS)
-    idx = j0[:, None] + np.arange(LAGRANGE_POINTS)             # (M, 6)
-    tn = t_nodes[idx]                                           # (M, 6)
-    d = t[:, None] - tn                                         # t − t_m
-    diff = tn[:, :, None] - tn[:, None, :]                      # t_k − t_m
-    eye = np.eye(LAGRANGE_POINTS, dtype=bool)
-    diff[:, eye] = 1.0
-    num = np.broadcast_to(d[:, None, :], diff.shape).copy()
-    num[:, eye] = 1.0
-    # L_k(t) = Π_{m≠k} (t − t_m) / (t_k − t_m)
-    L = np.prod(num, axis=2) / np.prod(diff, axis=2)            # (M, 6)
-    return np.einsum("mk,mkd->md", L, y_nodes[idx])
+    # d_m = t − t_m over the window; the loops below run over the six window points
+    # (not over query times), each step vectorised over all M queries.
+    d = [t - np.take(t_nodes, j0 + m) for m in range(LAGRANGE_POINTS)]
+    # Π_{m≠k} (t − t_m) = (Π_{m<k} d_m)(Π_{m>k} d_m): no division, exact at the nodes
+    left = [np.ones_like(t)]
+    for m in range(LAGRANGE_POINTS - 1):
+        left.append(left[-1] * d[m])
+    right = np.ones_like(t)
+    w = np.take(weights, j0, axis=0)
+    out = np.zeros((t.size, y_nodes.shape[1]))
+    for k in range(LAGRANGE_POINTS - 1, -1, -1):
+        # y(t) = Σ_k L_k(t) y_k,  L_k(t) = w_k Π_{m≠k} (t − t_m)
+        out += (w[:, k] * left[k] * right)[:, None] * np.take(y_nodes, j0 + k, axis=0)
+        right = right * d[k]
+    return out
 
 
 @dataclass(frozen=True)
@@ -64,6 +87,7 @@ class Ephemeris:
     r_m: NDArray[np.float64]
     frame: str = "selenographic"
     _span: tuple[float, float] = field(init=False, repr=False, compare=False)
+    _weights: NDArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         t = np.array(self.t_s, dtype=float)
@@ -81,6 +105,7 @@ class Ephemeris:
         object.__setattr__(self, "t_s", t)
         object.__setattr__(self, "r_m", r)
         object.__setattr__(self, "_span", (float(t[2]), float(t[-3])))
+        object.__setattr__(self, "_weights", lagrange_weights(t))
 
     @property
     def span_s(self) -> tuple[float, float]:
@@ -100,4 +125,4 @@ class Ephemeris:
             raise OutOfSpanError(
                 f"{int(bad.sum())} time(s) outside the interpolable ephemeris span "
                 f"[{self._span[0]:.3f}, {self._span[1]:.3f}] s, first {t[bad][0]:.3f} s")
-        return lagrange_interpolate(self.t_s, self.r_m, t)
+        return lagrange_interpolate(self.t_s, self.r_m, t, self._weights)

@@ -69,10 +69,10 @@ def test_model_partials_match_finite_differences_of_residuals():
         d[j] = h
         ep, em = evaluate(obs, a + d, partials=False), evaluate(obs, a - d, partials=False)
         # residual = observed − computed, so ∂r/∂α = −A
-        np.testing.assert_allclose(-(ep.r_shaft - em.r_shaft) / (2 * h), ev.A_shaft[:, j],
+        np.testing.assert_allclose(-(ep.r_shaft - em.r_shaft) / (2 * h), ev.A_shaft[j],
                                    atol=1e-6)
         np.testing.assert_allclose(-(ep.r_trunnion - em.r_trunnion) / (2 * h),
-                                   ev.A_trunnion[:, j], atol=1e-6)
+                                   ev.A_trunnion[j], atol=1e-6)
 
 
 @pytest.mark.parametrize("branch", [-1, 1])
@@ -375,3 +375,20 @@ def test_results_are_deterministic():
     a, b = run(), run()
     assert np.array_equal(a.alpha_rad, b.alpha_rad)
     assert np.array_equal(a.covariance_rad2, b.covariance_rad2)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_small_spd_solver_matches_numpy_and_flags_singular(n):
+    from estimators.attitude.processor import _solve_small
+    rng = np.random.default_rng(70 + n)
+    for _ in range(20):
+        M = rng.normal(size=(n, n))
+        N = M @ M.T + 0.1 * np.eye(n)
+        b = rng.normal(size=n)
+        np.testing.assert_allclose(_solve_small(N.tolist(), b.tolist(), 1e12),
+                                   np.linalg.solve(N, b), rtol=1e-9, atol=1e-12)
+    v = rng.normal(size=(n, 1))
+    singular = (v @ v.T).tolist()
+    if n > 1:
+        assert _solve_small(singular, [1.0] * n, 1e12) is None
+    assert _solve_small((-np.eye(n)).tolist(), [1.0] * n, 1e12) is None

@@ -269,3 +269,29 @@ def test_gravity_erratum_note_formula_gives_minus_alpha3():
 def test_tilt_from_gravity_rejects_zero_vector():
     with pytest.raises(ValueError):
         tilt_from_gravity([0.0, 0.0, 0.0])
+
+
+def test_partials_broadcast_over_attitudes_and_scalars():
+    rng = np.random.default_rng(RNG_SEED + 10)
+    A = random_alphas(rng, 4)
+    S, T = 0.3, 2.6
+    batch = angle_partials(S, T, A)
+    assert batch.shape == (4, 2, 3)
+    for k in range(4):
+        np.testing.assert_allclose(batch[k], angle_partials(S, T, A[k]), atol=1e-15)
+    assert angle_partials(S, T, A[0]).shape == (2, 3)
+
+
+def test_single_and_batched_paths_agree():
+    """One-attitude fast paths (scalar arithmetic) equal the vectorised paths."""
+    rng = np.random.default_rng(RNG_SEED + 11)
+    A = random_alphas(rng, 25, max_tilt_deg=85.0)
+    F = C_BL_from_alpha(A)
+    back = alpha_from_C_BL(F)
+    for a, f, b in zip(A, F, back):
+        np.testing.assert_allclose(C_BL_from_alpha(a), f, atol=1e-15)
+        np.testing.assert_allclose(alpha_from_C_BL(f), b, atol=1e-14)
+    lat, lon = rng.uniform(-1.5, 1.5, 6), rng.uniform(-3, 3, 6)
+    batch = C_LV_SG(lat, lon)
+    for k in range(6):
+        np.testing.assert_allclose(C_LV_SG(float(lat[k]), float(lon[k])), batch[k], atol=1e-15)

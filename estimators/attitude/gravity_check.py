@@ -9,19 +9,18 @@ angle between any two of them.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-import numpy as np
 from numpy.typing import NDArray
-
-from ..conventions.gravity import angle_between
 
 __all__ = ["GravityVector", "GravityCheck", "check_lm_stationary"]
 
 
 @dataclass(frozen=True)
 class GravityVector:
-    """A telemetered gravity vector: ``id``, time ``t_s`` (s), unit ``g_B`` (3,) in NB."""
+    """A telemetered gravity vector: ``id``, time ``t_s`` (s), ``g_B`` (3,) in NB toward the
+    lunar centre (any non-zero length; only its direction is used)."""
 
     id: str
     t_s: float
@@ -47,20 +46,30 @@ def check_lm_stationary(vectors: list[GravityVector], spans_s: list[tuple[float,
                         tolerance_rad: float) -> GravityCheck:
     """Compare the gravity vectors around two batch spans ``[(t0, t1), (t0, t1)]``."""
     (a0, a1), (b0, b1) = sorted(spans_s)
-    t = np.array([v.t_s for v in vectors], dtype=float)
-    before = t < a0
-    between = (t > a1) & (t < b0)
-    after = t > b1
-    missing = tuple(name for name, m in
+    t = [float(v.t_s) for v in vectors]
+    before = [x for x in t if x < a0]
+    between = [x for x in t if a1 < x < b0]
+    after = [x for x in t if x > b1]
+    missing = tuple(name for name, found in
                     [("before the first batch", before), ("between the batches", between),
                      ("after the second batch", after)]
-                    if not m.any() and not (name.startswith("between") and a1 >= b0))
-    lo = t[before].max() if before.any() else a0
-    hi = t[after].min() if after.any() else b1
+                    if not found and not (name.startswith("between") and a1 >= b0))
+    lo = max(before) if before else a0
+    hi = min(after) if after else b1
     pick = [v for v, tv in zip(vectors, t) if lo <= tv <= hi]
     if len(pick) < 2:
         return GravityCheck(0.0, tolerance_rad, tuple(v.id for v in pick), missing or ("any",))
-    g = np.array([v.g_B / np.linalg.norm(v.g_B) for v in pick])
-    i, j = np.triu_indices(len(pick), k=1)
-    ang = angle_between(g[i], g[j])
-    return GravityCheck(float(ang.max()), tolerance_rad, tuple(v.id for v in pick), missing)
+    # a handful of vectors: plain Python, angle = atan2(|g_i × g_j|, g_i · g_j)
+    g = [tuple(float(x) for x in v.g_B) for v in pick]
+    worst = 0.0
+    for i in range(len(g)):
+        for j in range(i + 1, len(g)):
+            worst = max(worst, _angle(g[i], g[j]))
+    return GravityCheck(worst, tolerance_rad, tuple(v.id for v in pick), missing)
+
+
+def _angle(u, v) -> float:
+    cx = u[1] * v[2] - u[2] * v[1]
+    cy = u[2] * v[0] - u[0] * v[2]
+    cz = u[0] * v[1] - u[1] * v[0]
+    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), u[0] * v[0] + u[1] * v[1] + u[2] * v[2])

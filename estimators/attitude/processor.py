@@ -6,36 +6,39 @@ The note's flow chart 2 is lost; this is the design (docs/attitude-processor.md)
    batch (it only seeds the rates) and not near the gimbal singularity
    (|cos T_observed| < ``min_cos_trunnion``).  Frames whose *computed* |cos T| falls
    below the same bound are left out of that round too.
-2. *Editing rounds.*  At the start of each round the weights W_S = C1/σ_S², W_T = C2/σ_T²
-   are evaluated from the computed angles at the current attitude and held fixed for the
-   round, so each round solves one well-posed weighted least-squares problem.
-3. *Gauss–Newton iterations* inside a round:
-   ΔF = (Σ AᵀWA)⁻¹ (Σ AᵀW Δy), steps larger than ``max_step_rad`` scaled down, and the step
-   halved (up to 30 times) while it increases the weighted cost — the divergence guard.
-   The round converges when max |ΔF| ≤ ``convergence_rad``; ``max_iterations`` bounds it.
-   A normal matrix whose weakest direction has σ > ``max_sigma_rad`` or whose condition
-   number exceeds ``max_condition`` stops the processor with status ``unobservable``.
-4. *Data editing* after each round: normalised residuals z = Δy/σ for every active frame;
-   a robust scale s = max(1, 1.4826 · median |z|); a frame is accepted when both |z_S| and
-   |z_T| ≤ ``edit_sigma`` · s.  Rejected frames may come back in a later round.  The
-   robust scale keeps clean frames while a solution is still pulled by gross errors.
-5. The processor stops when the accepted set is unchanged and the last round moved the
-   attitude by no more than ``convergence_rad`` (so the weights belong to the solution),
-   or after ``max_edit_rounds`` rounds (status ``not_converged``).
+2. *Gauss–Newton iterations* (iteratively re-weighted): at each iterate the weights
+   W_S = C1/σ_S², W_T = C2/σ_T² are evaluated from the computed angles, then
+   ΔF = (Σ AᵀWA)⁻¹ (Σ AᵀW Δy).  Steps larger than ``max_step_rad`` are scaled down, and
+   the step is halved (up to 30 times) while it increases the weighted cost at the
+   iterate's weights — the divergence guard.  Converged when max |ΔF| ≤
+   ``convergence_rad``, or when the error left after the correction, estimated from the
+   observed contraction ρ = |ΔF_k|/|ΔF_k−1| < 0.1 as |ΔF_k| ρ/(1 − ρ), is; that last
+   correction is applied without another evaluation, so residuals, σ and the normal
+   matrix are reported at an attitude within ``convergence_rad`` of the solution.
+   ``max_iterations`` bounds a round.  A normal matrix whose weakest direction has σ > ``max_sigma_rad``
+   or whose condition number exceeds ``max_condition`` stops the processor with status
+   ``unobservable``.
+3. *Data editing* after each converged round: normalised residuals z = Δy/σ for every
+   active frame; a robust scale s = max(1, 1.4826 · median |z|); a frame is accepted when
+   both |z_S| and |z_T| ≤ ``edit_sigma`` · s.  Rejected frames may come back in a later
+   round.  The robust scale keeps clean frames while a solution is still pulled by gross
+   errors; the next round re-iterates from the current solution.
+4. The processor stops when editing leaves the accepted set unchanged, or after
+   ``max_edit_rounds`` rounds (status ``not_converged``).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from enum import Enum
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..conventions.rotations import wrap_pi
 from .model import Evaluation, Observations, WeightModel, evaluate
 
-__all__ = ["ProcessorOptions", "Status", "Solution", "solve", "solve_fixed_weights"]
+__all__ = ["ProcessorOptions", "Status", "Solution", "solve"]
 
 
 class Status(str, Enum):
@@ -110,16 +113,58 @@ class Solution:
     free: tuple[int, ...] = field(default=(0, 1, 2))
 
 
-def _normal_equations(ev: Evaluation, wS: NDArray, wT: NDArray):
-    """N = Σ AᵀWA (3, 3) and b = Σ AᵀW Δy (3,)."""
-    AS, AT = ev.A_shaft, ev.A_trunnion
-    N = (AS * wS[:, None]).T @ AS + (AT * wT[:, None]).T @ AT
-    b = AS.T @ (wS * ev.r_shaft) + AT.T @ (wT * ev.r_trunnion)
-    return N, b
+def _normal_equations(ev: Evaluation, w: NDArray):
+    """N = Σ AᵀWA (3, 3), b = Σ AᵀW Δy (3,) and the cost J = Σ W Δy², for stacked rows."""
+    wr = w * ev.residual
+    return (ev.A * w) @ ev.A.T, ev.A @ wr, float(wr @ ev.residual)
 
 
-def _cost(ev: Evaluation, wS: NDArray, wT: NDArray) -> float:
-    return float(wS @ (ev.r_shaft * ev.r_shaft) + wT @ (ev.r_trunnion * ev.r_trunnion))
+def _cost(ev: Evaluation, w: NDArray) -> float:
+    """Weighted sum of squared residuals Σ W Δy² over the stacked shaft and trunnion rows."""
+    return float(w @ (ev.residual * ev.residual))
+
+
+def _weights(ev: Evaluation, mask: NDArray) -> NDArray:
+    """W_S = C1/σ_S², W_T = C2/σ_T² where ``mask`` (N,) allows, zero elsewhere; (2N,)."""
+    return np.where(np.concatenate([mask, mask]), ev.weight, 0.0)
+
+
+def _solve_small(N: list[list[float]], b: list[float], max_condition: float):
+    """Solve N x = b for a symmetric positive-definite N of order 1, 2 or 3 (pure Python:
+    numpy's per-call overhead dominates at this size).
+
+    Returns None when N is singular for practical purposes: det N ≤ Π N_ii / max_condition
+    (Hadamard's ratio, 1 for a diagonal N and 0 for a singular one).
+    """
+    n = len(b)
+    if n == 1:
+        return [b[0] / N[0][0]] if N[0][0] > 0 else None
+    if n == 2:
+        (a, bb), (_, d) = N
+        det = a * d - bb * bb
+        if not (a > 0 and d > 0 and det > a * d / max_condition):
+            return None
+        return [(d * b[0] - bb * b[1]) / det, (a * b[1] - bb * b[0]) / det]
+    (a, bb, c), (_, d, e), (_, _, f) = N
+    # cofactors of the symmetric matrix [[a, bb, c], [bb, d, e], [c, e, f]]
+    A11, A12, A13 = d * f - e * e, c * e - bb * f, bb * e - c * d
+    A22, A23, A33 = a * f - c * c, bb * c - a * e, a * d - bb * bb
+    det = a * A11 + bb * A12 + c * A13
+    if not (a > 0 and d > 0 and f > 0 and det > a * d * f / max_condition):
+        return None
+    x0, x1, x2 = b
+    return [(A11 * x0 + A12 * x1 + A13 * x2) / det,
+            (A12 * x0 + A22 * x1 + A23 * x2) / det,
+            (A13 * x0 + A23 * x1 + A33 * x2) / det]
+
+
+def _median(x: NDArray) -> float:
+    """Median of a 1-D array by partial sorting (np.median's overhead matters here)."""
+    k = x.size // 2
+    if x.size % 2:
+        return float(np.partition(x, k)[k])
+    part = np.partition(x, (k - 1, k))
+    return 0.5 * float(part[k - 1] + part[k])
 
 
 def _observability(N_free: NDArray, opt: ProcessorOptions) -> str:
@@ -138,46 +183,71 @@ def _observability(N_free: NDArray, opt: ProcessorOptions) -> str:
     return ""
 
 
-def solve_fixed_weights(obs: Observations, alpha0: NDArray, wS: NDArray, wT: NDArray,
-                        free: tuple[int, ...], opt: ProcessorOptions):
-    """Gauss–Newton on one fixed weighted least-squares problem.
+def _gauss_newton(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: Evaluation,
+                  accepted: NDArray, free: tuple[int, ...], opt: ProcessorOptions):
+    """Iteratively re-weighted Gauss–Newton over the ``accepted`` frames from ``alpha0``,
+    where ``ev`` is the model (with partials and σ) at ``alpha0``.
 
-    Returns ``(status, alpha, evaluation, iterations, history, message)``.
-    ``wS``, ``wT`` (N,) are zero for frames outside the correction.
+    Returns ``(status, alpha, evaluation, final_step, iterations, history, detail)``:
+    ``evaluation`` belongs to ``alpha``, the last evaluated iterate, and ``final_step``
+    (3,) is the last correction, at most ``convergence_rad`` in error, that the converged
+    solution ``alpha + final_step`` still includes.  ``detail`` is the normal matrix of
+    that last iterate when converged, else the reason as a message.
     """
-    idx = np.asarray(free)
     alpha = np.array(alpha0, dtype=float)
-    ev = evaluate(obs, alpha)
-    J = _cost(ev, wS, wT)
     history = []
+    zero = np.zeros(3)
+    previous = math.inf  # size of the previous full Gauss–Newton correction
     for it in range(1, opt.max_iterations + 1):
-        N, b = _normal_equations(ev, wS, wT)
-        Nf = N[np.ix_(idx, idx)]
-        reason = _observability(Nf, opt)
-        if reason:
-            return Status.UNOBSERVABLE, alpha, ev, it - 1, history, reason
-        # ΔF = (Σ AᵀWA)⁻¹ (Σ AᵀW Δy)
-        dx = np.linalg.solve(Nf, b[idx])
-        big = np.max(np.abs(dx))
-        if big > opt.max_step_rad:
-            dx *= opt.max_step_rad / big
+        usable = accepted & (ev.cos_trunnion >= opt.min_cos_trunnion)
+        n_usable = int(np.count_nonzero(usable))
+        if n_usable < opt.min_frames:
+            return (Status.TOO_FEW_FRAMES, alpha, ev, zero, it - 1, history,
+                    f"{n_usable} usable frame(s), at least {opt.min_frames} needed")
+        # W_S = C1/σ_S², W_T = C2/σ_T², from the computed angles at this iterate
+        w = _weights(ev, usable)
+        N, b, J = _normal_equations(ev, w)
+        Nl, bl = N.tolist(), b.tolist()
+        # ΔF = (Σ AᵀWA)⁻¹ (Σ AᵀW Δy) over the free states
+        if len(free) == 3:
+            dx = _solve_small(Nl, bl, opt.max_condition)
+        else:
+            dx = _solve_small([[Nl[i][j] for j in free] for i in free], [bl[i] for i in free],
+                              opt.max_condition)
+        if dx is None:
+            reason = _observability(N[np.ix_(free, free)], opt) or "the normal matrix is singular"
+            return Status.UNOBSERVABLE, alpha, ev, zero, it - 1, history, reason
+        step = max(abs(x) for x in dx)
+        # Converged when the correction is within tolerance, or when the error left after
+        # applying it, estimated from the observed contraction ρ = |ΔF_k| / |ΔF_k−1| as
+        # |ΔF_k| ρ / (1 − ρ), is (only trusted for clearly contracting iterations, ρ < 0.1).
+        rho = step / previous if previous < math.inf else math.inf
+        if step <= opt.convergence_rad or (rho < 0.1 and step * rho / (1.0 - rho) <= opt.convergence_rad):
+            final = zero.copy()
+            final[list(free)] = dx
+            return Status.CONVERGED, alpha, ev, final, it, history, N
+        previous = step
+        if step > opt.max_step_rad:
+            dx = [x * opt.max_step_rad / step for x in dx]
+            step = opt.max_step_rad
+            previous = math.inf  # a capped step says nothing about the contraction
         for _ in range(30):
             trial = alpha.copy()
-            trial[idx] += dx
-            ev_t = evaluate(obs, trial)
-            J_t = _cost(ev_t, wS, wT)
-            step = np.max(np.abs(dx))
-            if J_t <= J * (1.0 + 1e-12) or step <= opt.convergence_rad:
+            for k, j in enumerate(free):
+                trial[j] += dx[k]
+            ev_t = evaluate(obs, trial, weights)
+            # divergence guard: accept only steps that do not increase the weighted cost
+            if _cost(ev_t, w) <= J * (1.0 + 1e-12):
                 break
-            dx *= 0.5
+            dx = [0.5 * x for x in dx]
+            step *= 0.5
+            previous = math.inf
         else:
-            return (Status.DIVERGED, alpha, ev, it, history,
+            return (Status.DIVERGED, alpha, ev, zero, it, history,
                     "no step along the Gauss-Newton direction reduces the weighted residuals")
-        alpha, ev, J = trial, ev_t, J_t
-        history.append(alpha.copy())
-        if step <= opt.convergence_rad:
-            return Status.CONVERGED, alpha, ev, it, history, ""
-    return (Status.NOT_CONVERGED, alpha, ev, opt.max_iterations, history,
+        alpha, ev = trial, ev_t
+        history.append(alpha)
+    return (Status.NOT_CONVERGED, alpha, ev, zero, opt.max_iterations, history,
             f"no convergence in {opt.max_iterations} iterations")
 
 
@@ -188,57 +258,50 @@ def solve(obs: Observations, weights: WeightModel, alpha0: NDArray,
 
     Every valid frame ends in exactly one of: rate seed, ``used``, ``edited``, ``singular``.
     """
-    alpha = np.array(alpha0, dtype=float)
-    singular_obs = ~obs.seed & (np.abs(np.cos(obs.trunnion_rad)) < opt.min_cos_trunnion)
+    free = tuple(free)
+    singular_obs = ~obs.seed & (obs.cos_trunnion_obs < opt.min_cos_trunnion)
     active = ~obs.seed & ~singular_obs
-    accepted = active.copy()
-    history = [alpha.copy()]
+    accepted = active
+    alpha = np.array(alpha0, dtype=float)
+    history = [alpha]
     iterations = 0
-    status, message = Status.NOT_CONVERGED, ""
-    ev, ev_alpha = evaluate(obs, alpha, weights), alpha
     rounds = 0
+    ev = evaluate(obs, alpha, weights)
+    final = np.zeros(3)
+    N = None
     for rounds in range(1, opt.max_edit_rounds + 1):
-        usable = accepted & (ev.cos_trunnion >= opt.min_cos_trunnion)
-        if usable.sum() < opt.min_frames:
-            status = Status.TOO_FEW_FRAMES
-            message = (f"{int(usable.sum())} usable frame(s), at least {opt.min_frames} needed "
-                       f"({int(obs.seed.sum())} rate seed(s), {int(singular_obs.sum())} near "
-                       f"cos T = 0, {int((active & ~accepted).sum())} edited)")
-            break
-        # W_S = C1/σ_S², W_T = C2/σ_T², evaluated at the round's start and fixed for it
-        wS = np.where(usable, weights.c1 / ev.sigma_shaft**2, 0.0)
-        wT = np.where(usable, weights.c2 / ev.sigma_trunnion**2, 0.0)
-        start = alpha
-        status, alpha, _, it, hist, message = solve_fixed_weights(obs, alpha, wS, wT, free, opt)
+        status, alpha, ev, final, it, hist, detail = _gauss_newton(obs, weights, alpha, ev,
+                                                                   accepted, free, opt)
         iterations += it
         history.extend(hist)
         if status is not Status.CONVERGED:
+            message, N = detail, None
             break
-        moved = float(np.max(np.abs(wrap_pi(alpha - start))))
-        ev, ev_alpha = evaluate(obs, alpha, weights), alpha
-        # normalised residuals z = Δy/σ and their robust scale over the active frames
-        zS = np.abs(ev.r_shaft) / ev.sigma_shaft
-        zT = np.abs(ev.r_trunnion) / ev.sigma_trunnion
-        pool = active & (ev.cos_trunnion >= opt.min_cos_trunnion)
-        scale = max(1.0, 1.4826 * float(np.median(np.concatenate([zS[pool], zT[pool]]))))
-        new_accepted = active & (np.maximum(zS, zT) <= opt.edit_sigma * scale)
-        if np.array_equal(new_accepted, accepted) and moved <= opt.convergence_rad:
+        N, message = detail, ""
+        # data editing: normalised residuals z = Δy/σ and their robust scale
+        z2 = np.abs(ev.residual) / ev.sigma
+        z = z2.reshape(2, obs.n).max(axis=0)
+        new_accepted = active & (z <= opt.edit_sigma)
+        if not np.array_equal(new_accepted, active):  # the robust scale can only widen the gate
+            pool = active & (ev.cos_trunnion >= opt.min_cos_trunnion)
+            scale = max(1.0, 1.4826 * _median(z2[np.concatenate([pool, pool])]))
+            new_accepted = active & (z <= opt.edit_sigma * scale)
+        if np.array_equal(new_accepted, accepted):
             break
         accepted = new_accepted
         status = Status.NOT_CONVERGED
         message = f"data editing did not settle in {opt.max_edit_rounds} rounds"
-    if ev_alpha is not alpha:
-        ev = evaluate(obs, alpha, weights)
     singular_comp = ev.cos_trunnion < opt.min_cos_trunnion
     used = accepted & ~singular_comp
     edited = active & ~accepted & ~singular_comp
     singular = ~obs.seed & (singular_obs | singular_comp)
-    wS = np.where(used, weights.c1 / ev.sigma_shaft**2, 0.0)
-    wT = np.where(used, weights.c2 / ev.sigma_trunnion**2, 0.0)
-    N, _ = _normal_equations(ev, wS, wT)
+    if N is None or status is not Status.CONVERGED:
+        N = _normal_equations(ev, _weights(ev, used))[0]
     if status is Status.CONVERGED:
-        reason = _observability(N[np.ix_(free, free)], opt)
+        reason = _observability(N if len(free) == 3 else N[np.ix_(free, free)], opt)
         if reason:
             status, message = Status.UNOBSERVABLE, reason
+        alpha = alpha + final
+        history.append(alpha)
     return Solution(status, alpha, N, iterations, rounds, used, edited, singular, ev,
-                    ev.sigma_shaft, ev.sigma_trunnion, np.array(history), message, tuple(free))
+                    ev.sigma_shaft, ev.sigma_trunnion, np.array(history), message, free)

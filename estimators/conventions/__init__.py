@@ -11,7 +11,7 @@ from .frames import (C_LV_ENU, C_LV_SG, C_SG_MCI, latitude_longitude_radius, mci
 from .gravity import angle_between, gravity_from_alpha, tilt_from_gravity
 from .radar import (MODE1_LIMITS_DEG, MODE2_LIMITS_DEG, angle_partials, angles_from_los,
                     branch_of, in_mode1_coverage, in_mode2_coverage, los_from_angles,
-                    other_branch)
+                    other_branch, partials_from_trig)
 from .rotations import (GIMBAL_LOCK_COS, R1, R2, R3, C_BL_from_alpha, alpha_from_C_BL,
                         rotation_angle, wrap_2pi, wrap_pi)
 
@@ -23,6 +23,7 @@ __all__ = [
     "angle_between", "gravity_from_alpha", "tilt_from_gravity",
     "MODE1_LIMITS_DEG", "MODE2_LIMITS_DEG", "angle_partials", "angles_from_los",
     "branch_of", "in_mode1_coverage", "in_mode2_coverage", "los_from_angles", "other_branch",
+    "partials_from_trig",
     "GIMBAL_LOCK_COS", "R1", "R2", "R3", "C_BL_from_alpha", "alpha_from_C_BL",
     "rotation_angle", "wrap_2pi", "wrap_pi",
 ]

@@ -23,6 +23,8 @@ Transformations (all passive):
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -46,6 +48,10 @@ C_LV_ENU.setflags(write=False)
 
 def C_LV_SG(latitude_rad: ArrayLike, longitude_rad: ArrayLike) -> NDArray[np.float64]:
     """SG → LV rotation at selenographic latitude φ and longitude λ (rad). Shape ``(..., 3, 3)``."""
+    if np.ndim(latitude_rad) == 0 and np.ndim(longitude_rad) == 0:
+        cp, sp = math.cos(latitude_rad), math.sin(latitude_rad)
+        cl, sl = math.cos(longitude_rad), math.sin(longitude_rad)
+        return np.array([[cp * cl, cp * sl, sp], [-sl, cl, 0.0], [-sp * cl, -sp * sl, cp]])
     phi = np.asarray(latitude_rad, dtype=float)
     lam = np.asarray(longitude_rad, dtype=float)
     cp, sp, cl, sl = np.cos(phi), np.sin(phi), np.cos(lam), np.sin(lam)

@@ -20,6 +20,8 @@ and S in (−139°, −25°), all angles wrapped to (−180°, 180°].
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -33,6 +35,7 @@ __all__ = [
     "in_mode1_coverage",
     "in_mode2_coverage",
     "angle_partials",
+    "partials_from_trig",
     "MODE1_LIMITS_DEG",
     "MODE2_LIMITS_DEG",
 ]
@@ -113,15 +116,57 @@ def angle_partials(shaft_rad: ArrayLike, trunnion_rad: ArrayLike,
     """
     S = np.asarray(shaft_rad, dtype=float)
     T = np.asarray(trunnion_rad, dtype=float)
-    a = np.asarray(alpha, dtype=float)
-    sS, cS, tT = np.sin(S), np.cos(S), np.tan(T)
-    s2, c2, s3, c3 = np.sin(a[..., 1]), np.cos(a[..., 1]), np.sin(a[..., 2]), np.cos(a[..., 2])
-    elements = np.broadcast_arrays(
-        s3 * c2 - tT * cS * s2 - tT * c3 * c2 * sS,  # ∂S/∂α1
-        -c3 - sS * s3 * tT,                          # ∂S/∂α2
-        -tT * cS,                                    # ∂S/∂α3
-        sS * s2 - cS * c3 * c2,                      # ∂T/∂α1
-        -s3 * cS,                                    # ∂T/∂α2
-        sS,                                          # ∂T/∂α3
-    )
-    return np.stack(elements, axis=-1).reshape(elements[0].shape + (2, 3))
+    A_S, A_T = partials_from_trig(np.sin(S), np.cos(S), np.tan(T), alpha)
+    return np.moveaxis(np.stack([A_S, A_T]), (0, 1), (-2, -1))
+
+
+def partials_from_trig(sin_S: ArrayLike, cos_S: ArrayLike, tan_T: ArrayLike,
+                       alpha: ArrayLike, out: NDArray | None = None) -> tuple[NDArray, NDArray]:
+    """The partials of :func:`angle_partials` from sin S, cos S, tan T.
+
+    Returns ``(A_S, A_T)``, each of shape ``(3,) + shape``: ``A_S[j] = ∂S/∂α_j``.  For a
+    body LOS (X, Y, Z) on branch c, sin S = cX/ρ, cos S = cZ/ρ and tan T = −cY/ρ with
+    ρ = √(X² + Z²), so a caller holding the LOS needs no trigonometry of S and T.
+    ``out``, if given, is a (2, 3) + shape array that receives (A_S, A_T).
+    """
+    a = alpha if type(alpha) is np.ndarray and alpha.dtype == float else np.asarray(alpha, dtype=float)
+    if (a.ndim == 1 and type(sin_S) is np.ndarray and sin_S.ndim == 1
+            and np.shape(cos_S) == sin_S.shape == np.shape(tan_T)):
+        shape, sS, cS, tT = sin_S.shape, sin_S, cos_S, tan_T  # the hot path: frames × one α
+    else:
+        shape = np.broadcast_shapes(np.shape(sin_S), np.shape(cos_S), np.shape(tan_T),
+                                    a.shape[:-1])
+        sS, cS, tT = (np.broadcast_to(np.asarray(x, dtype=float), shape).reshape(shape or (1,))
+                      for x in (sin_S, cos_S, tan_T))
+    if a.ndim == 1:  # one attitude: scalar trigonometry
+        s2, c2, s3, c3 = math.sin(a[1]), math.cos(a[1]), math.sin(a[2]), math.cos(a[2])
+    else:
+        s2, c2, s3, c3 = np.sin(a[..., 1]), np.cos(a[..., 1]), np.sin(a[..., 2]), np.cos(a[..., 2])
+    if out is None:
+        A = np.empty((2, 3) + sS.shape)
+    elif out.shape == (2, 3) + sS.shape:
+        A = out
+    else:
+        raise ValueError(f"out must have shape {(2, 3) + sS.shape}, got {out.shape}")
+    A_S, A_T = A[0], A[1]
+    tT_cS = tT * cS
+    np.multiply(tT, sS, out=A_S[1])
+    # ∂S/∂α1 = sin α3 cos α2 − tan T cos S sin α2 − tan T cos α3 cos α2 sin S
+    np.multiply(A_S[1], -(c3 * c2), out=A_S[0])
+    A_S[0] += s3 * c2
+    A_S[0] -= s2 * tT_cS
+    # ∂S/∂α2 = −cos α3 − sin S sin α3 tan T
+    A_S[1] *= -s3
+    A_S[1] -= c3
+    # ∂S/∂α3 = −tan T cos S
+    np.negative(tT_cS, out=A_S[2])
+    # ∂T/∂α1 = sin S sin α2 − cos S cos α3 cos α2
+    np.multiply(sS, s2, out=A_T[0])
+    A_T[0] -= (c3 * c2) * cS
+    # ∂T/∂α2 = −sin α3 cos S
+    np.multiply(cS, -s3, out=A_T[1])
+    # ∂T/∂α3 = sin S
+    A_T[2] = sS
+    if out is None and sS.shape != shape:
+        return A_S.reshape((3,) + shape), A_T.reshape((3,) + shape)
+    return A_S, A_T

@@ -16,6 +16,8 @@ Angle ranges returned by :func:`alpha_from_C_BL`: α1 in [0, 2π), α2 in [−π
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -92,7 +94,15 @@ def C_BL_from_alpha(alpha: ArrayLike) -> NDArray[np.float64]:
     alpha = np.asarray(alpha, dtype=float)
     if alpha.shape[-1:] != (3,):
         raise ValueError(f"alpha must have shape (..., 3), got {alpha.shape}")
-    return R3(alpha[..., 2]) @ R2(alpha[..., 1]) @ R1(alpha[..., 0])
+    if alpha.ndim == 1:
+        # One attitude: the product written out (the note's F11..F33), scalar trigonometry.
+        c1, s1 = math.cos(alpha[0]), math.sin(alpha[0])
+        c2, s2 = math.cos(alpha[1]), math.sin(alpha[1])
+        c3, s3 = math.cos(alpha[2]), math.sin(alpha[2])
+        return np.array([[c3 * c2, s3 * c1 + c3 * s2 * s1, s3 * s1 - c3 * s2 * c1],
+                         [-s3 * c2, c3 * c1 - s3 * s2 * s1, c3 * s1 + s3 * s2 * c1],
+                         [s2, -c2 * s1, c2 * c1]])
+    return R3(alpha[..., 2]) @ (R2(alpha[..., 1]) @ R1(alpha[..., 0]))
 
 
 def alpha_from_C_BL(C_BL: ArrayLike) -> NDArray[np.float64]:
@@ -114,6 +124,15 @@ def alpha_from_C_BL(C_BL: ArrayLike) -> NDArray[np.float64]:
     F = np.asarray(C_BL, dtype=float)
     if F.shape[-2:] != (3, 3):
         raise ValueError(f"C_BL must have shape (..., 3, 3), got {F.shape}")
+    if F.ndim == 2:  # one matrix: scalar arithmetic, same formulas
+        (F11, _, _), (F21, F22, F23), (F31, F32, F33) = F.tolist()
+        cos_a2 = math.hypot(F32, F33)
+        a2 = math.atan2(F31, cos_a2)
+        if cos_a2 < GIMBAL_LOCK_COS:
+            a1, a3 = math.atan2(F23, F22), 0.0
+        else:
+            a1, a3 = math.atan2(-F32, F33), math.atan2(-F21, F11)
+        return np.array([float(wrap_2pi(a1)), a2, float(wrap_pi(a3))])
     # cos α2 = sqrt(F32² + F33²) ≥ 0 picks α2 in [−π/2, π/2]
     cos_a2 = np.hypot(F[..., 2, 1], F[..., 2, 2])
     a2 = np.arctan2(F[..., 2, 0], cos_a2)
