@@ -105,6 +105,15 @@ class _Checker:
             return None
         return value
 
+    def unique_id(self, value, path: str, seen: set, what: str):
+        """A non-empty string not in ``seen`` (added to it), or None after recording why."""
+        ident = self.string(value, path)
+        if ident is not None and ident in seen:
+            self.add(path, f"duplicate {what} id {json.dumps(ident)}")
+            return None
+        seen.add(ident)
+        return ident
+
     def array(self, value, path: str, *, min_len=0):
         if not isinstance(value, list):
             self.add(path, f"expected an array, got {_kind(value)}")
@@ -259,6 +268,7 @@ def parse_telemetry(doc, source: str = "<memory>") -> Telemetry:
                 ephemeris = Ephemeris(t, r, "selenographic")
 
     batches: dict[str, RawBatch] = {}
+    batch_ids: set[str] = set()
     if "rr_batches" in top:
         bl = ck.array(top["rr_batches"], "rr_batches", min_len=1)
         for i, b in enumerate(bl or []):
@@ -266,10 +276,7 @@ def parse_telemetry(doc, source: str = "<memory>") -> Telemetry:
             o = ck.obj(b, p, ("id", "frames"))
             if o is None:
                 continue
-            bid = ck.string(o["id"], p + ".id")
-            if bid is not None and bid in batches:
-                ck.add(p + ".id", f"duplicate batch id {json.dumps(bid)}")
-                bid = None
+            bid = ck.unique_id(o["id"], p + ".id", batch_ids, "batch")
             fr, neg = _rows(ck, o["frames"], p + ".frames", 3, kinds=("num", "count", "count"))
             if fr is None:
                 continue
@@ -297,11 +304,7 @@ def parse_telemetry(doc, source: str = "<memory>") -> Telemetry:
             o = ck.obj(gv, p, ("id", "t_s", "body"))
             if o is None:
                 continue
-            gid = ck.string(o["id"], p + ".id")
-            if gid is not None and gid in seen:
-                ck.add(p + ".id", f"duplicate gravity vector id {json.dumps(gid)}")
-                gid = None
-            seen.add(gid)
+            gid = ck.unique_id(o["id"], p + ".id", seen, "gravity vector")
             t = ck.number(o["t_s"], p + ".t_s")
             body = None
             if not (isinstance(o["body"], list) and len(o["body"]) == 3):
