@@ -392,3 +392,25 @@ def test_small_spd_solver_matches_numpy_and_flags_singular(n):
     if n > 1:
         assert _solve_small(singular, [1.0] * n, 1e12) is None
     assert _solve_small((-np.eye(n)).tolist(), [1.0] * n, 1e12) is None
+
+
+@pytest.mark.parametrize("branch", [-1, 1])
+def test_weights_follow_the_rate_model_across_angle_wraps(branch):
+    """σ = k + |k' rate| from the computed angles, continuous where S or T cross ±180°.
+
+    In RR mode 2 the trunnion passes through ±180° in every pass overhead; a rate taken
+    across the wrap without unwrapping would give one frame a huge σ.
+    """
+    rng = np.random.default_rng(80 + branch)
+    case = make_case(attitude(272.6, 4.1, -2.3), rng, branch=branch)
+    obs = build_observations(case.batches, case.ephemeris, SITE)
+    w = WeightModel(1e-3, 0.05, 1.5e-3, 0.07)
+    ev = evaluate(obs, case.alpha, w)
+    S, T = np.unwrap(ev.shaft_rad), np.unwrap(ev.trunnion_rad)
+    if branch == -1:
+        assert np.ptp(np.sign(ev.trunnion_rad)) == 2  # the pass crosses T = ±180°
+    rate_S = np.diff(S) / np.diff(obs.t_s)
+    rate_T = np.diff(T) / np.diff(obs.t_s)
+    np.testing.assert_allclose(ev.sigma_shaft[1:], 1e-3 + 0.05 * np.abs(rate_S), rtol=1e-9)
+    np.testing.assert_allclose(ev.sigma_trunnion[1:], 1.5e-3 + 0.07 * np.abs(rate_T), rtol=1e-9)
+    assert np.isinf(ev.sigma_shaft[0]) and np.isinf(ev.sigma_trunnion[0])

@@ -222,11 +222,11 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
     if weights is not None:
         # Rates on branch +1 (S1 = S − π, T1 = −(T − π) on branch −1): a change of branch
         # between frames cannot fake a jump, and |Ṡ|, |Ṫ| are the same on both branches.
-        # T1 lies in [−π/2, π/2], so |ΔT1| needs no wrapping; |wrap(ΔS1)| = min(|Δ|, 2π − |Δ|).
+        # Differences of angles are wrapped: |wrap(Δ)| = min(|Δ|, 2π − |Δ|) for |Δ| < 2π.
         ST1 = ST - obs._branch_pi
         ST1[1] *= c
         d = np.abs(ST1[:, 1:] - ST1[:, :-1])
-        np.minimum(d[0], _TWO_PI - d[0], out=d[0])
+        np.minimum(d, _TWO_PI - d, out=d)
         # σ_S = k1 + |k2 Ṡ|,  σ_T = k3 + |k4 Ṫ|,  Ṡ_i = (S_i − S_{i−1}) / (t_i − t_{i−1})
         sigma = np.empty(2 * n)
         sigma2 = sigma.reshape(2, n)
