@@ -70,6 +70,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "the gravity vector, alpha1 from RR data")
     e.add_argument("--gravity", metavar="ID", help="gravity vector ID (required for mode II)")
     e.add_argument("--json", metavar="OUT.json", help="write the result as JSON (atomically)")
+    e.add_argument("--figures", metavar="DIR", help="write report figures (PNG) into DIR: residuals "
+                   "with 3 sigma, observed vs computed angles, the pass in the LM's sky")
     e.add_argument("--gravity-sigma-mrad", type=_non_negative, default=0.0, metavar="X",
                    help="mode II: direction uncertainty of the gravity vector, carried into the "
                    "covariance (default 0: treated as exact)")
@@ -106,6 +108,14 @@ def _cmd_estimate(args) -> int:
             write_text_atomic(args.json, json.dumps(result_to_json(res, req), indent=2) + "\n")
         except OSError as exc:
             raise InputError(f"--json: cannot write {args.json}: {exc.strerror or exc}") from None
+    if args.figures and res.converged:
+        from .figures import write_figures
+        try:
+            paths = write_figures(res, args.figures)
+        except OSError as exc:
+            raise InputError(f"--figures: cannot write into {args.figures}: {exc.strerror or exc}") from None
+        if not args.quiet:
+            print(f"  figures: {', '.join(str(p) for p in paths)}")
     return exit_code(res)
 
 

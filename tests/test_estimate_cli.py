@@ -314,3 +314,15 @@ def test_console_script_success(tmp_path):
                            "--batches", "RR1", "--lm-vector", "LSD"], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert "converged" in proc.stdout
+
+
+def test_figures_option_writes_pngs(tmp_path, capsys):
+    out = tmp_path / "figs"
+    code, stdout, err = run(["estimate", str(EXAMPLE), "--batches", "RR1,RR2", "--lm-vector",
+                             "LSD", "--figures", str(out)], capsys)
+    assert code == 0, err
+    for name in ["residuals.png", "angles.png", "sky.png"]:
+        data = (out / name).read_bytes()
+        assert data.startswith(b"\x89PNG\r\n\x1a\n") and len(data) > 10_000
+    assert "figures:" in stdout
+    assert not list(out.glob(".*.tmp"))  # atomic writes leave no temporary files
