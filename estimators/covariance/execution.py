@@ -1,0 +1,42 @@
+"""Velocity-correction error covariances (65-EG-11 §III, Appendix D and Table I).
+
+A correction is a random velocity increment Δv with covariance D (3, 3, (m/s)², inertial).
+Its direction u is approximated in the mean by E[u uᵀ] ≈ D / tr D and E[|Δv|² u uᵀ] = D.
+
+* Implementation errors, sensed by the IMU (they enter the dispersions X but not the
+  uncertainties C): a tail-off error σ_t along the thrust and a pointing error σ_p about
+  each of the two transverse axes give σ_t² u uᵀ + σ_p² |Δv|² (I − u uᵀ), hence
+  ΔX_impl = (σ_t²/tr D − σ_p²) D + σ_p² tr(D) I₃ — the note's K₁ D + K₂ I₃ form.
+* Inertial-reference errors the navigation does not sense (they enter both X and C):
+  accelerometer scale factors K_i (δΔv_i = K_i Δv_i) and platform misalignments ξ
+  (δΔv = ξ × Δv) give Q = σ_K² diag(D) + σ_ξ² (tr(D) I₃ − D).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["implementation_error_covariance", "unsensed_imu_error_covariance"]
+
+
+def implementation_error_covariance(D: ArrayLike, tailoff_m_s: float,
+                                    pointing_rad: float) -> NDArray:
+    """ΔX_impl (3, 3) in (m/s)² for a correction of covariance ``D``; zero if tr D = 0."""
+    D = np.asarray(D, dtype=float)
+    tr = float(np.trace(D))
+    if tr <= 0.0:
+        return np.zeros((3, 3))
+    # K₁ = σ_t²/tr D − σ_p²,  K₂ = σ_p² tr D;  ΔX_impl = K₁ D + K₂ I₃
+    k1 = tailoff_m_s**2 / tr - pointing_rad**2
+    k2 = pointing_rad**2 * tr
+    return k1 * D + k2 * np.eye(3)
+
+
+def unsensed_imu_error_covariance(D: ArrayLike, scale_factor: float,
+                                  platform_rad: float) -> NDArray:
+    """Q (3, 3) in (m/s)²: accelerometer scale factor σ_K (dimensionless) and platform
+    misalignment σ_ξ (rad), both per axis and uncorrelated."""
+    D = np.asarray(D, dtype=float)
+    # Q = σ_K² diag(D) + σ_ξ² (tr(D) I₃ − D)
+    return scale_factor**2 * np.diag(np.diag(D)) + platform_rad**2 * (np.trace(D) * np.eye(3) - D)

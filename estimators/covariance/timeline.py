@@ -1,0 +1,107 @@
+"""The event timeline of one covariance run: when to propagate, measure and correct.
+
+Everything here depends only on the reference trajectory and the measurement scheme, not
+on the initial covariance or the correction criteria, so one timeline serves every case and
+every criteria setting of a scheme (the STM is integrated once per study).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .dynamics import symplectic_inverse
+
+__all__ = ["Timeline", "MeasurementSet", "build_timeline", "NONE", "MIDCOURSE", "TERMINAL"]
+
+#: guidance action at an event
+NONE, MIDCOURSE, TERMINAL = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class MeasurementSet:
+    """Scalar measurements: time ``t_s`` (M,), gradient rows ``H`` (M, n) with respect to the
+    state (δr (m), δv (m/s), biases in their SI units), noise ``variance`` (M,) in the
+    measurement's SI unit squared, and ``label`` (M,) naming each (e.g. ``radar.range``)."""
+
+    t_s: NDArray
+    H: NDArray
+    variance: NDArray
+    label: NDArray
+
+
+@dataclass(frozen=True)
+class Timeline:
+    """Events in time order (K,) from t = 0, and output times (L,).
+
+    ``phi_step[k]`` = Φ(t_k, t_{k−1}) (Φ(t_0, 0) for k = 0); measurements of event k are rows
+    ``meas_ptr[k]:meas_ptr[k+1]`` of ``H``/``variance``; ``action[k]`` is NONE, MIDCOURSE
+    (check the criteria, correct with ``B[k]``) or TERMINAL (correct with ``B[k]`` and the
+    reference increment ``dv_ref[k]``).  Outputs: ``phi_out[l]`` = Φ(t_out_l, t_{event_l})
+    with ``event_of_out[l]`` the last event at or before ``t_out[l]``.
+    """
+
+    t_s: NDArray
+    phi_step: NDArray
+    meas_ptr: NDArray
+    H: NDArray
+    variance: NDArray
+    label: NDArray
+    action: NDArray
+    B: NDArray
+    dv_ref: NDArray
+    t_out: NDArray
+    event_of_out: NDArray
+    phi_out: NDArray
+
+    @property
+    def n_states(self) -> int:
+        return int(self.H.shape[1])
+
+
+def build_timeline(stm, measurements: MeasurementSet, midcourse_t_s: ArrayLike,
+                   midcourse_B: ArrayLike, terminal_t_s: ArrayLike, terminal_B: ArrayLike,
+                   terminal_dv_ref: ArrayLike, t_out: ArrayLike) -> Timeline:
+    """Merge measurement, midcourse-check and terminal-correction times into one timeline.
+
+    ``stm(t)`` returns Φ(t, 0) (N, 6, 6) for times t (N,).  Times that coincide (exactly)
+    share one event; at an event the measurements are processed before guidance acts.
+    """
+    m_t = np.asarray(measurements.t_s, dtype=float)
+    mc_t = np.asarray(midcourse_t_s, dtype=float)
+    te_t = np.asarray(terminal_t_s, dtype=float)
+    t_out = np.asarray(t_out, dtype=float)
+    t = np.unique(np.concatenate([[0.0], m_t, mc_t, te_t]))
+    if t[0] < 0 or (t_out.size and t_out.min() < 0):
+        raise ValueError("timeline times must be >= 0 (s from cutoff)")
+    K = t.size
+    phi = stm(t)
+    phi_inv = symplectic_inverse(phi)
+    phi_step = np.empty_like(phi)
+    phi_step[0] = phi[0]
+    # Φ(t_k, t_{k−1}) = Φ(t_k, 0) Φ(t_{k−1}, 0)⁻¹
+    phi_step[1:] = phi[1:] @ phi_inv[:-1]
+
+    order = np.argsort(m_t, kind="stable")
+    ev = np.searchsorted(t, m_t[order])
+    ptr = np.searchsorted(ev, np.arange(K + 1), side="left")
+
+    action = np.zeros(K, dtype=np.int8)
+    B = np.zeros((K, 3, 6))
+    dv = np.zeros((K, 3))
+    k_mc = np.searchsorted(t, mc_t)
+    action[k_mc] = MIDCOURSE
+    B[k_mc] = np.asarray(midcourse_B, dtype=float).reshape(-1, 3, 6)
+    k_te = np.searchsorted(t, te_t)
+    if np.any(action[k_te] != NONE):
+        raise ValueError("a terminal correction coincides with a midcourse check")
+    action[k_te] = TERMINAL
+    B[k_te] = np.asarray(terminal_B, dtype=float).reshape(-1, 3, 6)
+    dv[k_te] = np.asarray(terminal_dv_ref, dtype=float).reshape(-1, 3)
+
+    e_out = np.searchsorted(t, t_out, side="right") - 1
+    phi_out = stm(t_out) @ phi_inv[e_out] if t_out.size else np.zeros((0, 6, 6))
+    return Timeline(t, phi_step, ptr, measurements.H[order], measurements.variance[order],
+                    measurements.label[order], action, B, dv, t_out, e_out, phi_out)
