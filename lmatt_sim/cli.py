@@ -1,4 +1,5 @@
-"""The ``lmatt`` command line.
+"""The ``lmatt`` command line: ``estimate`` (68-FM-125 attitude) and ``covariance``
+(the 65-EG-11 covariance study).
 
 Exit codes: 0 success; 2 invalid input (one line per problem on stderr, naming the file
 and key path); 3 the data cannot give an attitude.  Bad input never shows a traceback.
@@ -81,6 +82,20 @@ def build_parser() -> argparse.ArgumentParser:
                    help="Gauss-Newton iteration limit per editing round (default 25)")
     e.add_argument("--quiet", action="store_true", help="no summary on stdout")
     e.set_defaults(func=_cmd_estimate)
+
+    c = sub.add_parser("covariance", help="regenerate the 65-EG-11 Tables II and III (linear "
+                       "covariance study of LEM ascent and rendezvous)",
+                       description="Run the 65-EG-11 covariance study: the midcourse-criteria "
+                       "grid (Table II) and every measurement scheme x initial covariance "
+                       "(Table III), written as CSV, Markdown and PNG figures beside the note's "
+                       "printed values.")
+    c.add_argument("study", nargs="?", metavar="STUDY.yaml",
+                   help="study file (lmatt-covariance-study/1; default: the built-in "
+                   "scenarios/covariance/study.yaml)")
+    c.add_argument("--out", metavar="DIR", default="out/covariance",
+                   help="output directory (default: out/covariance)")
+    c.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+    c.set_defaults(func=_cmd_covariance)
     return p
 
 
@@ -107,6 +122,28 @@ def _cmd_estimate(args) -> int:
         except OSError as exc:
             raise InputError(f"--json: cannot write {args.json}: {exc.strerror or exc}") from None
     return exit_code(res)
+
+
+def _cmd_covariance(args) -> int:
+    from .covariance_config import DEFAULT_STUDY, load_study
+    from .covariance_report import nominal_ranking, write_outputs
+    from .covariance_study import run_study
+
+    if args.study is None and not DEFAULT_STUDY.is_file():
+        raise InputError(f"lmatt covariance: the built-in study {DEFAULT_STUDY} is not installed "
+                         "(run from a source checkout or give STUDY.yaml)")
+    study = load_study(args.study if args.study is not None else DEFAULT_STUDY)
+    res = run_study(study, progress=not args.quiet)
+    try:
+        paths = write_outputs(res, args.out)
+    except OSError as exc:
+        raise InputError(f"--out: cannot write {args.out}: {exc.strerror or exc}") from None
+    if not args.quiet:
+        ranking, _ = nominal_ranking(res)
+        print(f"lmatt covariance: {len(res.runs)} runs; wrote {len(paths)} files to {args.out}")
+        for i, (sid, label, ours, _, _) in enumerate(ranking, 1):
+            print(f"  {i}. {label:28s} mean RMS total dV {ours:6.2f} fps ({sid})")
+    return EXIT_OK
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -236,6 +236,51 @@ def test_no_measurements_and_no_corrections_is_pure_propagation(ref):
     assert np.array_equal(run.X_out[:, 6:, 6:], np.broadcast_to(P0[6:, 6:], (50, 2, 2)))
 
 
+def _one_check_timeline(ref, t_s):
+    empty = MeasurementSet(np.zeros(0), np.zeros((0, 6)), np.zeros(0), np.zeros(0, dtype=str))
+    return build_timeline(ref.stm, empty, [t_s], ref.midcourse_guidance([t_s]), [],
+                          np.zeros((0, 3, 6)), np.zeros((0, 3)), [2000.0])
+
+
+@pytest.mark.parametrize("uncertainty", ["velocity", "correction"])
+def test_midcourse_criteria_ratio_deadband_and_earliest_time(ref, uncertainty):
+    rng = np.random.default_rng(17)
+    t = 1200.0
+    X0 = _random_psd(rng, 6, np.r_[np.full(3, 900.0), np.full(3, 2.5)])
+    C0 = 0.01 * X0  # X̂(0) = 0.99 X0: well estimated
+    tl = _one_check_timeline(ref, t)
+    # expected D and ratio at the check, by hand
+    phi = ref.stm([t])[0]
+    X, C = phi @ X0 @ phi.T, phi @ C0 @ phi.T
+    B = tl.B[1]
+    dv = np.sqrt(np.trace(B @ (X - C) @ B.T))
+    unc = C[3:, 3:] if uncertainty == "velocity" else B @ C @ B.T
+    ratio = np.sqrt(np.trace(unc)) / dv
+    none = SystemErrors(0.0, 0.0, 0.0, 0.0)
+
+    def run(**kw):
+        args = dict(ratio=ratio * 1.01, deadband_m_s=0.99 * dv, earliest_s=600.0,
+                    ratio_uncertainty=uncertainty)
+        args.update(kw)
+        return run_covariance(X0, C0, tl, CorrectionCriteria(**args), none)
+
+    made = run()
+    assert len(made.corrections) == 1
+    c = made.corrections[0]
+    assert c.t_s == t and c.phase == "midcourse"
+    assert c.dv_rms_m_s == pytest.approx(dv, rel=1e-12) and c.ratio == pytest.approx(ratio, rel=1e-12)
+    assert run(ratio=ratio * 0.99).corrections == ()
+    assert run(deadband_m_s=1.01 * dv).corrections == ()
+    assert run(earliest_s=t + 1.0).corrections == ()
+    # with perfect execution the corrected estimate has no miss at t_f: Ψ₁δr̂ + Ψ₂δv̂ = 0
+    psi = ref.arcs[0].stm([ref.t_intercept_s])[0] @ symplectic_inverse(ref.stm([2000.0]))[0]
+    miss = psi[:3] @ (made.X_out[0] - made.C_out[0]) @ psi[:3].T
+    # (round-off of Φ products ~1e4 in size leaves ~1e-7 of the initial dispersion)
+    assert np.sqrt(abs(np.trace(miss))) < 1e-6 * np.sqrt(np.trace(X0[:3, :3]))
+    # and the uncertainty is untouched by a correction without IMU errors
+    assert np.allclose(made.C_out[0], propagate_covariance(C0, ref.stm([2000.0]))[0], rtol=1e-10)
+
+
 @pytest.mark.statistical
 def test_implementation_errors_match_their_monte_carlo_for_isotropic_corrections():
     """Tail-off σ_t along the burn and pointing σ_p about both transverse axes: for D = s² I
