@@ -367,3 +367,28 @@ def test_missing_study_file_exits_2(tmp_path, capsys):
     code = main(["covariance", str(tmp_path / "nope.yaml"), "--quiet", "--out", str(tmp_path / "o")])
     _, err = capsys.readouterr()
     assert code == 2 and "nope.yaml: cannot read" in err and "Traceback" not in err
+
+
+def test_an_unobserved_bias_state_changes_nothing_else(study, ref):
+    """Why carrying the radar's four bias states (10 in all) equals the note's 9×9 limit:
+    a constant state with no measurement row is marginal — adding or dropping it leaves
+    every other block of X and C exactly as it was (here, one extra never-measured bias)."""
+    t_out = output_times(study, ref)
+    sch = study.schemes["radar"]
+    st = scheme_timeline(study, ref, sch, sch.interval_s, 1.0, t_out)
+    n = st.timeline.n_states
+    X0 = np.zeros((n, n))
+    X0[:6, :6] = initial_covariance_mci(study.cases["mit_da"], ref)
+    X0[6:, 6:] = np.diag(st.bias_variance)
+    crit = CorrectionCriteria(0.3, 3 * FT_M)
+    base = run_covariance(X0, X0.copy(), st.timeline, crit, study.errors)
+    tl = dataclasses.replace(st.timeline, H=np.hstack([st.timeline.H, np.zeros((st.timeline.H.shape[0], 1))]))
+    X1 = np.zeros((n + 1, n + 1))
+    X1[:n, :n] = X0
+    X1[n, n] = (5 * FT_M) ** 2
+    more = run_covariance(X1, X1.copy(), tl, crit, study.errors)
+    assert [c.t_s for c in more.corrections] == [c.t_s for c in base.corrections]
+    d = np.sqrt(np.einsum("lii->li", base.X_out))
+    for a, b in ((base.X_out, more.X_out[:, :n, :n]), (base.C_out, more.C_out[:, :n, :n])):
+        assert np.abs((a - b) / (d[:, :, None] * d[:, None, :])).max() < 1e-12
+    assert np.all(more.C_out[:, n, n] == X1[n, n])
