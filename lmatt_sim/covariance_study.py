@@ -73,10 +73,12 @@ class RunSummary:
     uncertainty_pos_m: NDArray
     uncertainty_vel_m_s: NDArray
 
-    def at_range(self, range_m: float) -> tuple[float, float, float, float]:
-        """RMS (dispersion pos, vel, uncertainty pos, vel) at the output time where the
-        reference first reaches ``range_m`` (an output time by construction)."""
-        i = int(np.argmin(np.abs(self.range_m - range_m)))
+    def at_time(self, t_s: float) -> tuple[float, float, float, float]:
+        """RMS (dispersion pos, vel, uncertainty pos, vel) at output time ``t_s`` (the report
+        times are output times by construction, see :func:`output_times`)."""
+        i = int(np.argmin(np.abs(self.t_s - t_s)))
+        if abs(self.t_s[i] - t_s) > 1e-9:
+            raise ValueError(f"{t_s} s is not an output time")
         return (float(self.dispersion_pos_m[i]), float(self.dispersion_vel_m_s[i]),
                 float(self.uncertainty_pos_m[i]), float(self.uncertainty_vel_m_s[i]))
 
@@ -246,7 +248,7 @@ def run_study(study: Study, *, progress: bool = True, stream=None) -> StudyResul
                                 sec.deadband_m_s)]
                 p = study.printed_performance.get(
                     performance_key(sec.id, case, iv if sec.intervals_s else None))
-                dp, dv, up, uv = s.at_range(sec.report_range_m)
+                dp, dv, up, uv = s.at_time(ref.time_at_range(sec.report_range_m))
                 perf_rows.append({
                     "table": sec.id, "title": sec.title, "scheme": sec.scheme,
                     "scheme_label": sch.label, "case": case,

@@ -153,6 +153,7 @@ def run_covariance(X0: ArrayLike, C0: ArrayLike, timeline: Timeline,
             if act == MIDCOURSE:
                 dv = float(np.sqrt(max(np.trace(D), 0.0)))
                 ratio = dv_unc / dv if dv > 0 else np.inf
+                # correct if t ≥ t_earliest, √tr D > deadband and δv/√tr D < ratio
                 do = (tl.t_s[k] >= criteria.earliest_s and dv > criteria.deadband_m_s
                       and ratio < criteria.ratio)
                 measure, dv_ref_n, phase = dv, 0.0, "midcourse"
@@ -164,6 +165,7 @@ def run_covariance(X0: ArrayLike, C0: ArrayLike, timeline: Timeline,
                 dv_ref_n = float(np.linalg.norm(dvr))
                 ratio = dv_unc / dv if dv > 0 else np.inf
                 do = True
+                # measure: √tr D − |Δv_ref| ("excess") or √tr(B X̂ Bᵀ) ("dispersion")
                 measure = dv - dv_ref_n if criteria.terminal_measure == "excess" else d_disp
                 phase = "terminal"
             if do:

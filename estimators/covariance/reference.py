@@ -96,6 +96,8 @@ class RendezvousReference:
 
     def _piecewise(self, t_s: ArrayLike, what: str) -> NDArray:
         t = np.atleast_1d(np.asarray(t_s, dtype=float))
+        if t.size == 0:
+            return getattr(self.arcs[0], what)(t)
         idx = self._arc_index(t)
         out = None
         for k in np.unique(idx):

@@ -62,6 +62,8 @@ class StmArc:
 
     def _eval(self, t_s: ArrayLike) -> NDArray:
         t = np.atleast_1d(np.asarray(t_s, dtype=float))
+        if t.size == 0:
+            return np.zeros((0, 48))
         return self.solution(t).T  # (N, 48)
 
     def lem_state(self, t_s: ArrayLike) -> NDArray:
