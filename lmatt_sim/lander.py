@@ -293,6 +293,22 @@ class Lander:
                     f"{ang:.2e} rad/s (limit {criteria.angular_speed_rad_s:g}), strut "
                     f"{strut:.2e} m/s (limit {criteria.strut_speed_m_s:g})")
 
+    def advance(self, duration_s: float, what: str, chunk_s: float = 0.05,
+                before_chunk=None) -> None:
+        """Step ``duration_s`` in chunks of ``chunk_s``, checking warnings after each chunk.
+
+        ``before_chunk(fraction)`` is called before each chunk with the fraction of
+        ``duration_s`` reached at its end (used to ramp the terrain during soil yielding).
+        """
+        m, d = self.model, self.data
+        nstep = max(1, int(round(chunk_s / m.opt.timestep)))
+        n_chunks = max(1, int(round(duration_s / (nstep * m.opt.timestep))))
+        for k in range(1, n_chunks + 1):
+            if before_chunk is not None:
+                before_chunk(k / n_chunks)
+            mujoco.mj_step(m, d, nstep=nstep)
+            check_warnings(d, what)
+
     # -- state -----------------------------------------------------------------------------
     def physics_state(self) -> PhysicsState:
         """Copies of the current state (MuJoCo buffers are not kept)."""

@@ -34,7 +34,7 @@
       <!-- Primary strut: crushable honeycomb approximated by an ideal elasto-plastic spring
            (springyield) along the strut axis; range = the 0.81 m stroke, compression only. -->
       <default class="strut">
-        <joint type="slide" stiffness="2000000" springyield="0.02" damping="5000" armature="5"
+        <joint type="slide" stiffness="2000000" springyield="0.02" damping="5000" armature="20"
                range="0 0.81"/>
       </default>
     </default>
