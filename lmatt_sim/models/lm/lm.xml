@@ -65,7 +65,7 @@
 
       <body name="ascent_stage" pos="0 0 0">
         <!-- 4700 kg: dry stage, ascent propellant, crew.  Uniform box 3.0 x 3.6 x 2.6 m. -->
-        <inertial pos="0 0 4.5" mass="4700" diaginertia="7724 6173 8602"/>
+        <inertial pos="0.04 -0.03 4.5" mass="4700" diaginertia="7724 6173 8602"/>
         <geom name="ascent_stage_visual" class="visual" type="box" size="1.3 1.8 1.3"
               pos="0 0 4.53" material="lm_ascent"/>
         <geom name="ascent_cabin_visual" class="visual" type="cylinder" size="1.17 1.1"
