@@ -1,3 +1,5 @@
-"""lmatt simulation and tools: orbit, sensors, telemetry files, the ``lmatt`` command."""
+"""lmatt simulation and tools: the LM on the Moon in MuJoCo (terrain, scene, lander, soil),
+orbit, sensors, the simulation entry point, telemetry files, the ``lmatt`` command."""
 
-__all__ = ["cli", "errors", "estimate", "fileio", "orbit", "sensors", "telemetry"]
+__all__ = ["cli", "config", "errors", "estimate", "fileio", "lander", "msfn", "orbit",
+           "progress", "scene", "sensors", "simulate", "site", "soil", "telemetry", "terrain"]
