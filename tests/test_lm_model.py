@@ -1,0 +1,172 @@
+"""The MJCF model: compiles and steps without warnings, every element named, NB sites,
+the documented dimensions and masses, and the files ship with a non-editable install."""
+
+import math
+import os
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from lmatt_sim.lander import LEGS
+from lmatt_sim.scene import MODEL_DIR, build_scene, model_path
+from lmatt_sim.terrain import RoughnessSpec, TerrainSpec, generate_terrain
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENES = [model_path("lm.xml"), model_path("scene.xml")]
+NAMED_TAGS = {"body", "joint", "freejoint", "geom", "site", "light", "material", "texture",
+              "hfield", "frame", "mesh", "camera"}
+OBJECTS = [mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_GEOM,
+           mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_LIGHT, mujoco.mjtObj.mjOBJ_MATERIAL,
+           mujoco.mjtObj.mjOBJ_TEXTURE, mujoco.mjtObj.mjOBJ_HFIELD]
+SIZES = {mujoco.mjtObj.mjOBJ_BODY: "nbody", mujoco.mjtObj.mjOBJ_JOINT: "njnt",
+         mujoco.mjtObj.mjOBJ_GEOM: "ngeom", mujoco.mjtObj.mjOBJ_SITE: "nsite",
+         mujoco.mjtObj.mjOBJ_LIGHT: "nlight", mujoco.mjtObj.mjOBJ_MATERIAL: "nmat",
+         mujoco.mjtObj.mjOBJ_TEXTURE: "ntex", mujoco.mjtObj.mjOBJ_HFIELD: "nhfield"}
+
+
+def _warnings(d):
+    return {mujoco.mjtWarning(i).name: w.number for i, w in enumerate(d.warning) if w.number}
+
+
+@pytest.mark.parametrize("path", SCENES, ids=lambda p: p.name)
+def test_every_scene_compiles_and_steps_without_warnings(path):
+    m = mujoco.MjModel.from_xml_path(str(path))
+    d = mujoco.MjData(m)
+    d.qpos[m.joint("root").qposadr[0] + 2] = 0.3          # above the placeholder ground
+    mujoco.mj_step(m, d, nstep=1000)                       # 2 s: falls, lands on scene.xml
+    assert _warnings(d) == {}
+    assert np.all(np.isfinite(d.qpos))
+
+
+def test_generated_scene_steps_without_warnings():
+    terrain = generate_terrain(TerrainSpec(size_m=14.0, roughness=RoughnessSpec(rms_m=0.01)),
+                               np.random.default_rng(3))
+    scene = build_scene(terrain)
+    d = mujoco.MjData(scene.model)
+    d.qpos[2] = terrain.heights_m.max() + 0.2
+    mujoco.mj_step(scene.model, d, nstep=1000)
+    assert _warnings(d) == {}
+    assert d.ncon > 0                                      # it did land on the heightfield
+
+
+@pytest.mark.parametrize("path", SCENES, ids=lambda p: p.name)
+def test_every_element_is_named_in_the_xml(path):
+    root = ET.parse(path).getroot()
+    in_defaults = {id(el) for d in root.iter("default") for el in d.iter()}
+    unnamed = [f"<{el.tag}> at {el.attrib}" for el in root.iter()
+               if el.tag in NAMED_TAGS and id(el) not in in_defaults and not el.get("name")]
+    assert unnamed == []
+
+
+@pytest.mark.parametrize("path", SCENES, ids=lambda p: p.name)
+def test_every_compiled_object_has_a_unique_name(path):
+    m = mujoco.MjModel.from_xml_path(str(path))
+    for obj in OBJECTS:
+        start = 1 if obj == mujoco.mjtObj.mjOBJ_BODY else 0   # body 0 is the world
+        names = [mujoco.mj_id2name(m, obj, i) for i in range(start, getattr(m, SIZES[obj]))]
+        assert all(names), f"unnamed {obj.name}"
+        assert len(set(names)) == len(names), f"duplicate {obj.name} names"
+
+
+def test_compiler_and_option_settings():
+    root = ET.parse(model_path("lm.xml")).getroot()
+    comp = root.find("compiler")
+    assert comp.get("angle") == "radian" and comp.get("autolimits") == "true"
+    m = mujoco.MjModel.from_xml_path(str(model_path("lm.xml")))
+    assert m.opt.gravity == pytest.approx([0.0, 0.0, -1.62])
+    assert m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    assert m.opt.impratio >= 10 and m.opt.noslip_iterations > 0
+
+
+def test_navbase_and_antenna_sites_carry_nb_axes():
+    """At a non-trivial root orientation: X_NB along the body's thrust axis, Z_NB toward
+    the forward footpad, Y_NB toward the right footpad (NB = X up, Y right, Z forward)."""
+    m = mujoco.MjModel.from_xml_path(str(model_path("lm.xml")))
+    d = mujoco.MjData(m)
+    q = np.array([0.9, 0.2, -0.3, 0.25])
+    d.qpos[3:7] = q / np.linalg.norm(q)                                    # w, x, y, z
+    mujoco.mj_kinematics(m, d)
+    R_body = d.xmat[m.body("descent_stage").id].reshape(3, 3)
+    for site in ("navbase", "rr_antenna"):
+        R = d.site_xmat[m.site(site).id].reshape(3, 3)
+        assert np.allclose(R[:, 0], R_body[:, 2], atol=1e-12)                 # X_NB = body up
+        centre = d.xpos[m.body("descent_stage").id]
+        to_fwd = d.geom_xpos[m.geom("footpad_forward").id] - centre
+        to_right = d.geom_xpos[m.geom("footpad_right").id] - centre
+        # the footpads lie 4.72 m out along +Z_NB and +Y_NB (and 0.47 m up)
+        assert to_fwd @ R[:, 2] == pytest.approx(4.72, abs=1e-6)
+        assert to_right @ R[:, 1] == pytest.approx(4.72, abs=1e-6)
+        assert abs(to_fwd @ R[:, 1]) < 1e-6 and abs(to_right @ R[:, 2]) < 1e-6
+        assert np.linalg.det(R) == pytest.approx(1.0)
+
+
+def test_dimensions_and_mass_properties_match_the_readme():
+    m = mujoco.MjModel.from_xml_path(str(model_path("lm.xml")))
+    d = mujoco.MjData(m)
+    d.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
+    mujoco.mj_forward(m, d)
+    mass = m.body_subtreemass[m.body("descent_stage").id]
+    assert 7300.0 <= mass <= 7500.0                                           # landed LM
+    pads = {leg: d.geom_xpos[m.geom(f"footpad_{leg}").id] for leg in LEGS}
+    assert np.linalg.norm(pads["forward"] - pads["aft"]) == pytest.approx(9.44, abs=0.02)
+    assert np.linalg.norm(pads["left"] - pads["right"]) == pytest.approx(9.44, abs=0.02)
+    for leg in LEGS:
+        g = m.geom(f"footpad_{leg}")
+        assert g.type[0] == mujoco.mjtGeom.mjGEOM_SPHERE
+        assert 2 * g.size[0] == pytest.approx(0.94)                          # 37 in pads
+        j = m.joint(f"strut_{leg}")
+        assert j.type[0] == mujoco.mjtJoint.mjJNT_SLIDE
+        assert j.range == pytest.approx([0.0, 0.81])                         # 32 in stroke
+        assert m.jnt_springyield[j.id] > 0                                   # elasto-plastic
+        assert m.jnt_stiffness[j.id] * m.jnt_springyield[j.id] == pytest.approx(40_000.0)
+    for body in ("descent_stage", "ascent_stage"):
+        b = m.body(body)
+        assert b.mass[0] > 1000.0 and np.all(b.inertia > 1000.0)             # explicit inertials
+
+
+def test_models_are_found_after_a_non_editable_install(tmp_path):
+    """Build a wheel from a copy of the sources, install it by unpacking, and load the
+    scene from there in a fresh interpreter started outside the source tree."""
+    setuptools = pytest.importorskip("setuptools")
+    src = tmp_path / "src"
+    src.mkdir()
+    shutil.copy(ROOT / "pyproject.toml", src)
+    for pkg in ("estimators", "lmatt_sim"):
+        shutil.copytree(ROOT / pkg, src / pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    (src / "README.md").write_text("lmatt\n")
+    dist = tmp_path / "dist"
+    # the build backend of pyproject.toml, in-process and offline (needs setuptools >= 68)
+    build = subprocess.run(
+        [sys.executable, "-c", "import sys; from setuptools import build_meta as b; "
+         "print(b.build_wheel(sys.argv[1]))", str(dist)],
+        cwd=src, capture_output=True, text=True)
+    if build.returncode != 0:
+        pytest.skip(f"cannot build a wheel with setuptools {setuptools.__version__} "
+                    f"(pyproject.toml needs >= 68): {build.stderr.strip().splitlines()[-1:]}")
+    wheel = dist / build.stdout.strip().splitlines()[-1]
+    names = zipfile.ZipFile(wheel).namelist()
+    for f in ("lm.xml", "scene.xml", "README.md", "CHANGELOG.md"):
+        assert f"lmatt_sim/models/lm/{f}" in names
+    site = tmp_path / "site"
+    zipfile.ZipFile(wheel).extractall(site)
+    code = ("import mujoco, lmatt_sim.scene as s; p = s.model_path('scene.xml'); "
+            "m = mujoco.MjModel.from_xml_path(str(p)); print(p); print(m.nbody)")
+    env = dict(os.environ, PYTHONPATH=str(site))
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
+                         capture_output=True, text=True, check=True).stdout.split()
+    assert Path(out[0]).is_relative_to(site)           # loaded from the installed copy
+    assert int(out[1]) == 7
+
+
+def test_model_dir_is_inside_the_package():
+    assert MODEL_DIR.parent.name == "lmatt_sim"
+    assert (ROOT / "models" / "lm" / "scene.xml").resolve() == model_path("scene.xml").resolve()
+    with pytest.raises(FileNotFoundError, match="incomplete"):
+        model_path("nope.xml")
