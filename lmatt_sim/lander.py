@@ -85,13 +85,14 @@ class SettleCriteria:
 @dataclass(frozen=True)
 class PhysicsState:
     """Copies of the MuJoCo state: time (s), qpos, qvel, plastic (strut spring references)
-    and the full ``mjSTATE_FULLPHYSICS`` vector (for :func:`mujoco.mj_setState`)."""
+    and the ``mjSTATE_INTEGRATION`` vector (everything :func:`mujoco.mj_step` depends on,
+    including the solver warm start) for an exact resume with :func:`mujoco.mj_setState`."""
 
     time_s: float
     qpos: NDArray[np.float64]
     qvel: NDArray[np.float64]
     plastic: NDArray[np.float64]
-    full: NDArray[np.float64]
+    integration: NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -313,15 +314,16 @@ class Lander:
     def physics_state(self) -> PhysicsState:
         """Copies of the current state (MuJoCo buffers are not kept)."""
         m, d = self.model, self.data
-        full = np.zeros(mujoco.mj_stateSize(m, mujoco.mjtState.mjSTATE_FULLPHYSICS))
-        mujoco.mj_getState(m, d, full, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        full = np.zeros(mujoco.mj_stateSize(m, spec))
+        mujoco.mj_getState(m, d, full, spec)
         return PhysicsState(float(d.time), d.qpos.copy(), d.qvel.copy(), d.plastic.copy(), full)
 
     def restore(self, state: PhysicsState) -> None:
-        """Resume from a saved state (qpos, qvel, plastic spring references, time)."""
+        """Resume exactly from a saved state (stepping on gives the same trajectory)."""
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
-        mujoco.mj_setState(m, d, state.full, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+        mujoco.mj_setState(m, d, state.integration, mujoco.mjtState.mjSTATE_INTEGRATION)
         mujoco.mj_forward(m, d)
 
     def landed_state(self, settle_time_s: float = 0.0, steps: int = 0,
