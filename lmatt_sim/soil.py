@@ -62,14 +62,16 @@ class SoilYieldResult:
 
 
 def yield_soil(lander: Lander, before: LandedState, spec: SoilYieldSpec,
-               criteria: SettleCriteria = SettleCriteria()) -> SoilYieldResult:
+               criteria: SettleCriteria = SettleCriteria(),
+               terrain: Terrain | None = None) -> SoilYieldResult:
     """Sink the chosen footpads until the attitude has changed by ``spec.attitude_change_rad``.
 
+    ``terrain``: the surface ``before`` rests on (default: the scene's current terrain).
     Raises :class:`SimulationError` if the change cannot be reached within the iterations
     or the sink would leave the heightfield's reserved margin.
     """
     scene = lander.scene
-    base = scene.terrain
+    base = scene.terrain if terrain is None else terrain
     idx = [LEGS.index(leg) for leg in spec.legs]
     unloaded = [LEGS[k] for k in idx if not np.all(np.isfinite(before.footpad_contact_enu_m[k]))]
     if unloaded:
