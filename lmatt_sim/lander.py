@@ -107,7 +107,8 @@ class LandedState:
     (positive into the soil).  Legs in :data:`LEGS` order.  ``strut_stroke_m`` (4,) strut
     compression; ``strut_crush_m`` (4,) its permanent (plastic) part.  ``lm_position`` the
     navbase as latitude, longitude, radius.  ``settle_time_s`` simulated time of the
-    settle, ``steps`` MuJoCo steps, ``wall_time_s`` elapsed time of the loop (reported only).
+    settle, ``steps`` MuJoCo steps, ``wall_time_s`` elapsed time of the loop (reported only),
+    ``aid_started_s`` when (from the start of the settle) the settling aid switched on.
     """
 
     alpha_rad: NDArray[np.float64]
@@ -125,6 +126,7 @@ class LandedState:
     steps: int
     wall_time_s: float
     state: PhysicsState
+    aid_started_s: float | None = None
 
     @property
     def tilt_rad(self) -> float:
@@ -160,6 +162,8 @@ class Lander:
         self.site = site
         m = self.model = scene.model
         self.data = mujoco.MjData(m)
+        self._warning_counts = self.data.warning.number     # a live view: cheap to poll
+        self._aid_time = None
         root = m.joint("root")
         self._qadr = int(root.qposadr[0])
         self._vadr = int(root.dofadr[0])
@@ -247,6 +251,7 @@ class Lander:
         sv = self._strut_v
         damping0 = m.dof_damping[sv].copy()
         aid = criteria.aid_strut_damping_n_s_m > 0.0
+        self._aid_time = None
         wall0 = time.perf_counter()
         try:
             self._settle_loop(criteria, what, nstep, t_start, aid)
@@ -256,16 +261,19 @@ class Lander:
         steps = int(round((d.time - t_start) / m.opt.timestep))
         mujoco.mj_forward(m, d)
         check_warnings(d, what)
-        return self.landed_state(d.time - t_start, steps, wall)
+        return self.landed_state(d.time - t_start, steps, wall,
+                                 None if self._aid_time is None else self._aid_time - t_start)
 
     def _settle_loop(self, criteria: SettleCriteria, what: str, nstep: int, t_start: float,
                      aid: bool) -> None:
         m, d = self.model, self.data
         v, sv = self._vadr, self._strut_v
         rest_since = None
+        warned = self._warning_counts
         while True:
             mujoco.mj_step(m, d, nstep=nstep)
-            check_warnings(d, what)
+            if warned.any():
+                check_warnings(d, what)
             lin = math.sqrt(float(d.qvel[v] ** 2 + d.qvel[v + 1] ** 2 + d.qvel[v + 2] ** 2))
             ang = math.sqrt(float(d.qvel[v + 3] ** 2 + d.qvel[v + 4] ** 2 + d.qvel[v + 5] ** 2))
             strut = float(np.max(np.abs(d.qvel[sv])))
@@ -278,6 +286,7 @@ class Lander:
                     f"{math.degrees(criteria.max_tilt_rad):.0f} deg)")
             if aid and d.ncon and lin < criteria.aid_below_speed_m_s:
                 m.dof_damping[sv] = criteria.aid_strut_damping_n_s_m
+                self._aid_time = d.time
                 aid = False
             if (lin < criteria.linear_speed_m_s and ang < criteria.angular_speed_rad_s
                     and strut < criteria.strut_speed_m_s):
@@ -308,7 +317,8 @@ class Lander:
             if before_chunk is not None:
                 before_chunk(k / n_chunks)
             mujoco.mj_step(m, d, nstep=nstep)
-            check_warnings(d, what)
+            if self._warning_counts.any():
+                check_warnings(d, what)
 
     # -- state -----------------------------------------------------------------------------
     def physics_state(self) -> PhysicsState:
@@ -327,7 +337,7 @@ class Lander:
         mujoco.mj_forward(m, d)
 
     def landed_state(self, settle_time_s: float = 0.0, steps: int = 0,
-                     wall_time_s: float = 0.0) -> LandedState:
+                     wall_time_s: float = 0.0, aid_started_s: float | None = None) -> LandedState:
         """The truth at the current state (call after :func:`mujoco.mj_forward`)."""
         m, d = self.model, self.data
         R_world_site = d.site_xmat[self._navbase].reshape(3, 3).copy()
@@ -357,4 +367,4 @@ class Lander:
             strut_stroke_m=d.qpos[self._strut_q].copy(),
             strut_crush_m=d.plastic[self._strut_plastic].copy(),
             settle_time_s=float(settle_time_s), steps=int(steps), wall_time_s=float(wall_time_s),
-            state=self.physics_state())
+            state=self.physics_state(), aid_started_s=aid_started_s)
