@@ -83,15 +83,19 @@ def bare_loop(lander, start, st, criteria, nstep: int = 1) -> float:
 
 
 def creep_mm_per_min(contact: ContactSpec, duration_s: float = 60.0) -> float:
+    """Navbase displacement rate on a 15° slope, measured from 20 s to 20 s + duration
+    after touchdown (without the settle loop, so that fast creep can be measured too)."""
     site = LandingSite(math.radians(0.674), math.radians(23.473), 1_735_500.0)
     terrain = generate_terrain(TerrainSpec(size_m=16.0, slope_rad=math.radians(15.0),
                                            slope_azimuth_rad=math.radians(200.0)),
                                np.random.default_rng(0))
     lander = Lander(build_scene(terrain, gravity_m_s2=site.gravity_m_s2, contact=contact), site)
     lander.release(Release(heading_rad=0.7, vertical_speed_m_s=0.3, horizontal_speed_m_s=0.05))
-    st = lander.settle()
+    lander.advance(20.0, "touchdown")
+    navbase = lander.model.site("navbase").id
+    start = lander.data.site_xpos[navbase].copy()
     lander.advance(duration_s, "creep measurement")
-    moved = np.linalg.norm(lander.data.site_xpos[lander.model.site("navbase").id] - st.navbase_enu_m)
+    moved = np.linalg.norm(lander.data.site_xpos[navbase] - start)
     return moved * 1e3 / (duration_s / 60.0)
 
 
@@ -127,11 +131,9 @@ def main() -> None:
           f"mj_step(nstep=25): {statistics.median(bare_chunked):,.0f})")
     for label, contact in (("elliptic, impratio 100, noslip 50 (default)", ContactSpec()),
                            ("elliptic, impratio 100, no noslip", ContactSpec(noslip_iterations=0)),
-                           ("elliptic, impratio 10, no noslip", ContactSpec(noslip_iterations=0, impratio=10.0))):
-        try:
-            print(f"creep on a 15 deg slope, {label}: {creep_mm_per_min(contact):.4f} mm/min")
-        except Exception as exc:          # e.g. creeping so fast that it never settles
-            print(f"creep on a 15 deg slope, {label}: {exc}")
+                           ("elliptic, impratio 10, no noslip", ContactSpec(noslip_iterations=0, impratio=10.0)),
+                           ("elliptic, impratio 1, no noslip", ContactSpec(noslip_iterations=0, impratio=1.0))):
+        print(f"creep on a 15 deg slope, {label}: {creep_mm_per_min(contact):.4f} mm/min")
 
 
 if __name__ == "__main__":

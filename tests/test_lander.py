@@ -140,7 +140,8 @@ def test_toppling_is_an_error():
         lander.settle(SettleCriteria(max_tilt_rad=math.radians(5.0)))
 
 
-def test_a_mujoco_warning_fails_the_run():
+def test_a_mujoco_warning_fails_the_run(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)                        # MuJoCo logs warnings to MUJOCO_LOG.TXT
     lander = make_lander(TerrainSpec(size_m=14.0))
     lander.release(Release(heading_rad=0.3, **GENTLE))
     lander.data.qvel[2] = np.nan                       # MuJoCo resets and warns BADQVEL
