@@ -165,7 +165,8 @@ def simulate(config: SimulationConfig, seed: int, *, progress: bool = False) -> 
     streams = dict(zip(STREAMS, (np.random.default_rng(s)
                                  for s in np.random.SeedSequence(seed).spawn(len(STREAMS)))))
     cfg = config
-    n_stages = 3 + (cfg.post_landing_settling is not None) + len(cfg.passes) + 1
+    # stages: terrain, settling, (post-landing settling), one per pass, telemetry
+    n_stages = 3 + (cfg.post_landing_settling is not None) + len(cfg.passes)
     with Progress(n_stages, "simulation", enabled=progress) as prog:
         site = _site(cfg)
         terrain = generate_terrain(cfg.terrain.to_spec(), streams["terrain"])
