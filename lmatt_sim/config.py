@@ -23,7 +23,7 @@ from estimators.attitude import WeightModel
 from estimators.conventions import NMI_M
 
 from .errors import InputError
-from .lander import LEGS, Release, SettleCriteria
+from .lander import Release, SettleCriteria
 from .msfn import EphemerisError
 from .scene import ContactSpec
 from .sensors.imu import IMU_CDU_RAD_PER_COUNT, ImuSpec

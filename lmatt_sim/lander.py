@@ -339,7 +339,7 @@ class Lander:
     def landed_state(self, settle_time_s: float = 0.0, steps: int = 0,
                      wall_time_s: float = 0.0, aid_started_s: float | None = None) -> LandedState:
         """The truth at the current state (call after :func:`mujoco.mj_forward`)."""
-        m, d = self.model, self.data
+        d = self.data
         R_world_site = d.site_xmat[self._navbase].reshape(3, 3).copy()
         C_B_ENU = R_world_site.T
         navbase = d.site_xpos[self._navbase].copy()

@@ -1,7 +1,6 @@
 """The MJCF model: compiles and steps without warnings, every element named, NB sites,
 the documented dimensions and masses, and the files ship with a non-editable install."""
 
-import math
 import os
 import shutil
 import subprocess
