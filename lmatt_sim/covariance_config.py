@@ -40,8 +40,9 @@ STUDY_FORMAT = "lmatt-covariance-study/1"
 INITIAL_FORMAT = "lmatt-initial-covariance/1"
 PRINTED_FORMAT = "lmatt-65-EG-11-printed/1"
 MRAD = 1e-3
-#: the built-in study, shipped with the package sources
-DEFAULT_STUDY = Path(__file__).resolve().parents[1] / "scenarios" / "covariance" / "study.yaml"
+#: the built-in study, shipped inside the package (``scenarios/`` at the repository root
+#: links to ``lmatt_sim/scenarios``)
+DEFAULT_STUDY = Path(__file__).resolve().parent / "scenarios" / "covariance" / "study.yaml"
 
 
 class _Strict(BaseModel):

@@ -130,9 +130,10 @@ def test_dimensions_and_mass_properties_match_the_readme():
         assert b.mass[0] > 1000.0 and np.all(b.inertia > 1000.0)             # explicit inertials
 
 
-def test_models_are_found_after_a_non_editable_install(tmp_path):
+def test_models_and_scenarios_are_found_after_a_non_editable_install(tmp_path):
     """Build a wheel from a copy of the sources, install it by unpacking, and load the
-    scene from there in a fresh interpreter started outside the source tree."""
+    scene and the built-in covariance study from there in a fresh interpreter started
+    outside the source tree."""
     setuptools = pytest.importorskip("setuptools")
     src = tmp_path / "src"
     src.mkdir()
@@ -148,20 +149,27 @@ def test_models_are_found_after_a_non_editable_install(tmp_path):
         cwd=src, capture_output=True, text=True)
     if build.returncode != 0:
         pytest.skip(f"cannot build a wheel with setuptools {setuptools.__version__} "
-                    f"(pyproject.toml needs >= 68): {build.stderr.strip().splitlines()[-1:]}")
+                    f"(pyproject.toml needs >= 77): {build.stderr.strip().splitlines()[-1:]}")
     wheel = dist / build.stdout.strip().splitlines()[-1]
     names = zipfile.ZipFile(wheel).namelist()
     for f in ("lm.xml", "scene.xml", "README.md", "CHANGELOG.md"):
         assert f"lmatt_sim/models/lm/{f}" in names
+    shipped = {n for n in names if n.startswith("lmatt_sim/scenarios/")}
+    in_tree = {"lmatt_sim/" + p.relative_to(ROOT / "lmatt_sim").as_posix()
+               for p in (ROOT / "lmatt_sim" / "scenarios").rglob("*.yaml")}
+    assert in_tree and shipped == in_tree              # every scenario file is packaged
     site = tmp_path / "site"
     zipfile.ZipFile(wheel).extractall(site)
     code = ("import mujoco, lmatt_sim.scene as s; p = s.model_path('scene.xml'); "
-            "m = mujoco.MjModel.from_xml_path(str(p)); print(p); print(m.nbody)")
+            "m = mujoco.MjModel.from_xml_path(str(p)); print(p); print(m.nbody); "
+            "from lmatt_sim.covariance_config import DEFAULT_STUDY, load_study; "
+            "load_study(DEFAULT_STUDY); print(DEFAULT_STUDY)")
     env = dict(os.environ, PYTHONPATH=str(site))
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
                          capture_output=True, text=True, check=True).stdout.split()
     assert Path(out[0]).is_relative_to(site)           # loaded from the installed copy
     assert int(out[1]) == 7
+    assert Path(out[2]).is_relative_to(site)
 
 
 def test_model_dir_is_inside_the_package():
