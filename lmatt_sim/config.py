@@ -23,6 +23,7 @@ from estimators.attitude import WeightModel
 from estimators.conventions import NMI_M
 
 from .errors import InputError
+from .validation import validation_problems
 from .lander import Release, SettleCriteria
 from .msfn import EphemerisError
 from .scene import ContactSpec
@@ -37,7 +38,7 @@ __all__ = [
     "CraterConfig", "TerrainConfig", "LanderConfig", "ContactConfig", "SettlingConfig",
     "PostLandingSettlingConfig", "OrbitConfig", "PassConfig", "RadarConfig",
     "PositionErrorConfig", "MsfnEphemerisConfig", "ImuConfig", "GravityVectorConfig",
-    "WeightsConfig", "SimulationConfig", "parse_config", "config_problems",
+    "WeightsConfig", "SimulationConfig", "parse_config",
     "LM_FOOTPRINT_RADIUS_M",
 ]
 
@@ -437,79 +438,10 @@ class SimulationConfig(_Config):
         return WeightModel(max(r.k1_mrad, 1.0) * 1e-3, r.k2_s, max(r.k3_mrad, 1.0) * 1e-3, r.k4_s)
 
 
-# -- problems, one line each ---------------------------------------------------------------
-
-def _dotted(loc: tuple) -> str:
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        else:
-            out += ("." if out else "") + str(part)
-    return out
-
-
-def _short(value) -> str:
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def _fields_at(model: type[BaseModel], loc: tuple) -> list[str] | None:
-    """Field names of the model that the (parent) path ``loc`` points into, if any."""
-    current, key_next = model, False
-    for part in loc:
-        if isinstance(part, int):
-            continue
-        if key_next:                  # a key of a dict of models
-            key_next = False
-            continue
-        field = current.model_fields.get(str(part)) if current is not None else None
-        if field is None:
-            return None
-        ann = field.annotation
-        key_next = getattr(ann, "__origin__", None) is dict
-        nxt = None
-        for cand in getattr(ann, "__args__", ()) + (ann,):
-            if isinstance(cand, type) and issubclass(cand, BaseModel):
-                nxt = cand
-            for inner in getattr(cand, "__args__", ()):
-                if isinstance(inner, type) and issubclass(inner, BaseModel):
-                    nxt = inner
-        current = nxt
-    return list(current.model_fields) if current is not None else None
-
-
-def config_problems(exc: ValidationError, source: str = "<config>",
-                    model: type[BaseModel] = None) -> list[str]:
-    """One line per problem: ``SOURCE: key.path: message (got VALUE)``.
-
-    ``model`` (the validated class) lets unknown-key messages list the expected keys.  A
-    validator message ``"@sub.path: text"`` reports ``text`` at ``sub.path`` below the
-    error's own location.
-    """
-    lines = []
-    for err in exc.errors(include_url=False):
-        loc = tuple(err["loc"])
-        path = _dotted(loc) or "(top level)"
-        msg = err["msg"].removeprefix("Value error, ")
-        if msg.startswith("@") and ": " in msg:          # a validator naming its own path
-            sub, msg = msg[1:].split(": ", 1)
-            path = sub if path == "(top level)" else f"{path}.{sub}"
-        if err["type"] == "extra_forbidden":
-            fields = _fields_at(model, loc[:-1]) if model is not None else None
-            msg = "unknown key" + (f" (expected one of: {', '.join(fields)})" if fields else "")
-        elif err["type"] == "missing":
-            msg = "missing required key"
-        got = "" if err["type"] in ("missing", "model_after") or "input" not in err \
-            or isinstance(err["input"], dict) else f" (got {_short(err['input'])})"
-        lines.append(f"{source}: {path}: {msg}{got}")
-    return lines
-
-
 def parse_config(doc, source: str = "<config>") -> SimulationConfig:
     """Validate a decoded document into a :class:`SimulationConfig`; raise
     :class:`InputError` with every problem, one line each."""
     try:
         return SimulationConfig.model_validate(doc)
     except ValidationError as exc:
-        raise InputError(config_problems(exc, source, SimulationConfig)) from None
+        raise InputError(validation_problems(exc, source, SimulationConfig)) from None

@@ -30,7 +30,8 @@ from estimators.covariance import RendezvousGeometry, SystemErrors
 from .errors import InputError
 from .sensors.rendezvous import AngleSigmaTable, Instrument, SigmaSpans
 from .sensors.schemes import Channel, MeasurementScheme
-from .yamlio import read_yaml, validation_problems
+from .validation import validation_problems
+from .yamlio import read_yaml
 
 __all__ = ["STUDY_FORMAT", "INITIAL_FORMAT", "PRINTED_FORMAT", "Study", "InitialCase",
            "GuidanceSettings", "CriteriaSection", "PerformanceSection", "PrintedCriteria",
@@ -373,7 +374,7 @@ def _validate(model, data, source: str):
     try:
         return model.model_validate(data)
     except ValidationError as exc:
-        raise InputError(validation_problems(source, exc)) from None
+        raise InputError(validation_problems(exc, source)) from None
 
 
 def load_initial_covariance(path: str | Path, case_id: str = "") -> InitialCase:

@@ -21,6 +21,7 @@ from estimators.ephemeris import LAGRANGE_POINTS, Ephemeris
 
 from .errors import InputError
 from .fileio import write_text_atomic
+from .validation import describe_value
 
 __all__ = ["FORMAT", "Telemetry", "load_telemetry", "parse_telemetry", "dumps_telemetry",
            "write_telemetry"]
@@ -71,7 +72,7 @@ class _Checker:
     # -- typed getters: return the value or None after recording a problem ----------------
     def obj(self, value, path: str, required: tuple[str, ...], optional: tuple[str, ...] = ()):
         if not isinstance(value, dict):
-            self.add(path, f"expected an object, got {_kind(value)}")
+            self.add(path, f"expected an object, got {describe_value(value)}")
             return None
         for k in value:
             if k not in required and k not in optional:
@@ -85,7 +86,7 @@ class _Checker:
 
     def number(self, value, path: str, *, minimum=None, exclusive=False, maximum=None):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            self.add(path, f"expected a number, got {_kind(value)}")
+            self.add(path, f"expected a number, got {describe_value(value)}")
             return None
         x = float(value)
         if not math.isfinite(x):
@@ -101,7 +102,7 @@ class _Checker:
 
     def string(self, value, path: str):
         if not isinstance(value, str) or not value:
-            self.add(path, f"expected a non-empty string, got {_kind(value)}")
+            self.add(path, f"expected a non-empty string, got {describe_value(value)}")
             return None
         return value
 
@@ -116,28 +117,12 @@ class _Checker:
 
     def array(self, value, path: str, *, min_len=0):
         if not isinstance(value, list):
-            self.add(path, f"expected an array, got {_kind(value)}")
+            self.add(path, f"expected an array, got {describe_value(value)}")
             return None
         if len(value) < min_len:
             self.add(path, f"expected at least {min_len} element(s), got {len(value)}")
             return None
         return value
-
-
-def _kind(v) -> str:
-    if v is None:
-        return "null"
-    if isinstance(v, bool):
-        return f"a boolean ({json.dumps(v)})"
-    if isinstance(v, str):
-        return f"a string ({json.dumps(v)[:40]})"
-    if isinstance(v, (int, float)):
-        return f"the number {v}"
-    if isinstance(v, list):
-        return f"an array of {len(v)}"
-    if isinstance(v, dict):
-        return "an object"
-    return type(v).__name__
 
 
 def _join(path: str, key) -> str:
@@ -162,14 +147,14 @@ def _rows(ck: _Checker, value, path: str, width: int, *, kinds: tuple[str, ...])
         if not isinstance(row, list) or len(row) != width:
             bad += 1
             if bad <= _MAX_PER_ARRAY:
-                ck.add(p, f"expected an array of {width} numbers, got {_kind(row)}")
+                ck.add(p, f"expected an array of {width} numbers, got {describe_value(row)}")
             continue
         for j, (x, kind) in enumerate(zip(row, kinds)):
             if kind == "count":
                 if isinstance(x, bool) or not isinstance(x, int):
                     bad += 1
                     if bad <= _MAX_PER_ARRAY:
-                        ck.add(_join(p, j), f"expected an integer count, got {_kind(x)}")
+                        ck.add(_join(p, j), f"expected an integer count, got {describe_value(x)}")
                     continue
                 neg[i] |= x < 0 or isinstance(x, _NegZero)
                 out[i, j] = x
@@ -177,7 +162,7 @@ def _rows(ck: _Checker, value, path: str, width: int, *, kinds: tuple[str, ...])
                 if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
                     bad += 1
                     if bad <= _MAX_PER_ARRAY:
-                        ck.add(_join(p, j), f"expected a finite number, got {_kind(x)}")
+                        ck.add(_join(p, j), f"expected a finite number, got {describe_value(x)}")
                     continue
                 out[i, j] = x
     if bad > _MAX_PER_ARRAY:
@@ -193,7 +178,7 @@ def _vector(ck: _Checker, values: list, path: str):
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
             bad += 1
             if bad <= _MAX_PER_ARRAY:
-                ck.add(_join(path, i), f"expected a finite number, got {_kind(x)}")
+                ck.add(_join(path, i), f"expected a finite number, got {describe_value(x)}")
             continue
         out[i] = x
     if bad > _MAX_PER_ARRAY:
@@ -220,7 +205,7 @@ def parse_telemetry(doc, source: str = "<memory>") -> Telemetry:
     top = doc  # validate every key that is present, even if others are missing
     fmt = top.get("format")
     if "format" in top and fmt != FORMAT:
-        ck.add("format", f"expected {json.dumps(FORMAT)}, got {_kind(fmt)}")
+        ck.add("format", f"expected {json.dumps(FORMAT)}, got {describe_value(fmt)}")
     offset = ck.number(top["time_tag_offset_s"], "time_tag_offset_s") if "time_tag_offset_s" in top else None
 
     gran = None
@@ -235,7 +220,7 @@ def parse_telemetry(doc, source: str = "<memory>") -> Telemetry:
     if "lm_vectors" in top:
         lv = top["lm_vectors"]
         if not isinstance(lv, dict):
-            ck.add("lm_vectors", f"expected an object of LM vectors by ID, got {_kind(lv)}")
+            ck.add("lm_vectors", f"expected an object of LM vectors by ID, got {describe_value(lv)}")
         elif not lv:
             ck.add("lm_vectors", "expected at least one LM vector (e.g. LSD, PGNS, AGS)")
         else:
@@ -255,7 +240,7 @@ def parse_telemetry(doc, source: str = "<memory>") -> Telemetry:
         e = ck.obj(top["csm_ephemeris"], "csm_ephemeris", ("frame", "t_s", "position_m"))
         if e is not None:
             if e["frame"] != "selenographic":
-                ck.add("csm_ephemeris.frame", f"expected \"selenographic\", got {_kind(e['frame'])}")
+                ck.add("csm_ephemeris.frame", f"expected \"selenographic\", got {describe_value(e['frame'])}")
             t_rows = ck.array(e["t_s"], "csm_ephemeris.t_s", min_len=LAGRANGE_POINTS)
             t = _vector(ck, t_rows, "csm_ephemeris.t_s") if t_rows is not None else None
             if t is not None and not _increasing(ck, t, "csm_ephemeris.t_s"):
@@ -308,7 +293,7 @@ def parse_telemetry(doc, source: str = "<memory>") -> Telemetry:
             t = ck.number(o["t_s"], p + ".t_s")
             body = None
             if not (isinstance(o["body"], list) and len(o["body"]) == 3):
-                ck.add(p + ".body", f"expected an array of 3 numbers, got {_kind(o['body'])}")
+                ck.add(p + ".body", f"expected an array of 3 numbers, got {describe_value(o['body'])}")
             else:
                 body = _vector(ck, o["body"], p + ".body")
                 if body is not None and not np.linalg.norm(body) > 0:

@@ -65,14 +65,14 @@ def test_noise_free_radar_still_has_usable_weights():
 @pytest.mark.parametrize("doc, path, words", [
     ({"site": SITE, "terrain": {"sizee_m": 40}}, "terrain.sizee_m", "unknown key (expected one of: size_m"),
     ({"site": {**SITE, "latitude_deg": float("nan")}}, "site.latitude_deg", "finite"),
-    ({"site": {**SITE, "radius_m": "1735500"}}, "site.radius_m", "valid number"),
+    ({"site": {**SITE, "radius_m": "1735500"}}, "site.radius_m", "expected a number, got the string"),
     ({"site": SITE, "radar": {"k1_mrad": -0.5}}, "radar.k1_mrad", "greater than or equal to 0"),
     ({"site": SITE, "radar": {"k1_rad": 0.001}}, "radar.k1_rad", "unknown key"),
     ({}, "site", "missing required key"),
     ({"site": {**SITE, "latitude_deg": 91.0}}, "site.latitude_deg", "less than or equal to 90"),
     ({"site": SITE, "passes": []}, "passes", "at least 1 item"),
     ({"site": SITE, "passes": [{"id": "RR1"}, {"id": "RR1", "revolution": 1}]}, "passes", "used twice: RR1"),
-    ({"site": SITE, "lander": {"align_to_terrain": "yes"}}, "lander.align_to_terrain", "valid boolean"),
+    ({"site": SITE, "lander": {"align_to_terrain": "yes"}}, "lander.align_to_terrain", "expected true or false"),
     ({"site": SITE, "post_landing_settling": {"time_s": 3e3, "footpads": ["front"],
                                               "attitude_change_deg": 0.2}},
      "post_landing_settling.footpads[0]", "'forward', 'right', 'aft' or 'left'"),
@@ -83,7 +83,7 @@ def test_noise_free_radar_still_has_usable_weights():
     ({"site": SITE, "lm_vectors": {"AGS": {"east_m": 1.0, "norht_m": 2.0}}}, "lm_vectors.AGS.norht_m",
      "expected one of: east_m, north_m"),
     ({"site": SITE, "passes": [{"id": "RR 1"}]}, "passes[0].id", "pattern"),
-    ({"site": SITE, "passes": [{"id": "RR1", "revolution": 1.0}]}, "passes[0].revolution", "valid integer"),
+    ({"site": SITE, "passes": [{"id": "RR1", "revolution": 1.0}]}, "passes[0].revolution", "expected an integer"),
 ])
 def test_each_bad_value_is_one_line_naming_its_key_path(doc, path, words):
     lines = problems(doc)
