@@ -17,8 +17,8 @@ from numpy.typing import ArrayLike, NDArray
 from .conventions.constants import GM_MOON_M3_S2
 from .conventions.rotations import R1, R3
 
-__all__ = ["KeplerElements", "propagate", "elements_to_state", "state_to_elements",
-           "orbital_period"]
+__all__ = ["KeplerElements", "propagate", "propagate_states", "transition_matrix",
+           "elements_to_state", "state_to_elements", "orbital_period"]
 
 
 @dataclass(frozen=True)
@@ -109,6 +109,81 @@ def propagate(r0_m: ArrayLike, v0_m_s: ArrayLike, dt_s: ArrayLike,
     vv = fdot[:, None] * r0 + gdot[:, None] * v0
     shape = np.shape(dt_s) + (3,)
     return rr.reshape(shape), vv.reshape(shape)
+
+
+def propagate_states(r0_m: ArrayLike, v0_m_s: ArrayLike, dt_s: ArrayLike,
+                     mu_m3_s2: float = GM_MOON_M3_S2) -> tuple[NDArray, NDArray]:
+    """Propagate many elliptic states, each by its own time: the batched :func:`propagate`.
+
+    ``r0_m``, ``v0_m_s``: (N, 3) (m, m/s, inertial); ``dt_s``: (N,) or a scalar (s).
+    Returns ``(r, v)``, each (N, 3).  Same universal-variable algorithm (Vallado Alg. 8),
+    vectorised over the states: one Newton iteration serves all of them.
+    """
+    r0 = np.atleast_2d(np.asarray(r0_m, dtype=float))
+    v0 = np.atleast_2d(np.asarray(v0_m_s, dtype=float))
+    n = r0.shape[0]
+    dt = np.broadcast_to(np.asarray(dt_s, dtype=float), (n,))
+    sqmu = np.sqrt(mu_m3_s2)
+    r0n = np.linalg.norm(r0, axis=1)
+    rv = np.einsum("ij,ij->i", r0, v0)
+    # α = 1/a = 2/r0 − v0²/μ
+    alpha = 2.0 / r0n - np.einsum("ij,ij->i", v0, v0) / mu_m3_s2
+    if np.any(alpha <= 0):
+        raise ValueError("propagate_states: only elliptic orbits are supported (energy >= 0)")
+    period = 2.0 * np.pi / (sqmu * alpha**1.5)
+    t = dt - period * np.round(dt / period)
+    chi = sqmu * t * alpha
+    for _ in range(60):
+        psi = chi * chi * alpha
+        c2, c3 = _stumpff(psi)
+        # r = χ² c2 + (r0·v0)/√μ χ (1 − ψ c3) + r0 (1 − ψ c2)
+        r = chi * chi * c2 + rv / sqmu * chi * (1.0 - psi * c3) + r0n * (1.0 - psi * c2)
+        # √μ t = χ³ c3 + (r0·v0)/√μ χ² c2 + r0 χ (1 − ψ c3)
+        f = chi**3 * c3 + rv / sqmu * chi * chi * c2 + r0n * chi * (1.0 - psi * c3) - sqmu * t
+        step = f / r
+        chi = chi - step
+        if np.all(np.abs(step) <= 1e-13 * np.maximum(1.0, np.abs(chi))):
+            break
+    else:  # pragma: no cover - Newton on an elliptic Kepler equation always converges
+        raise RuntimeError("propagate_states: universal Kepler equation did not converge")
+    psi = chi * chi * alpha
+    c2, c3 = _stumpff(psi)
+    r = chi * chi * c2 + rv / sqmu * chi * (1.0 - psi * c3) + r0n * (1.0 - psi * c2)
+    # Lagrange coefficients f, g, ḟ, ġ
+    f = 1.0 - chi * chi / r0n * c2
+    g = t - chi**3 / sqmu * c3
+    fdot = sqmu / (r * r0n) * chi * (psi * c3 - 1.0)
+    gdot = 1.0 - chi * chi / r * c2
+    return (f[:, None] * r0 + g[:, None] * v0, fdot[:, None] * r0 + gdot[:, None] * v0)
+
+
+#: central-difference steps of :func:`transition_matrix`: 1 m in position, 1 mm/s in velocity
+_FD_STEP = np.array([1.0, 1.0, 1.0, 1e-3, 1e-3, 1e-3])
+
+
+def transition_matrix(x0: ArrayLike, dt_s: ArrayLike, mu_m3_s2: float = GM_MOON_M3_S2
+                      ) -> tuple[NDArray, NDArray]:
+    """Propagated states and their two-body transition matrices, batched.
+
+    ``x0`` (N, 6): (r, v) in m, m/s, inertial; ``dt_s`` (N,) or scalar.  Returns ``x1``
+    (N, 6), the states after ``dt_s``, and Φ = ∂x1/∂x0 (N, 6, 6) by central differences of
+    the universal-variable solution, all 13 N states in one :func:`propagate_states` call.
+    With steps of 1 m and 1 mm/s about lunar-orbit states the truncation error is
+    ~(h/r)² ≈ 1e-12 and the round-off ~1e-9 relative (checked against the integrated
+    variational equations in the tests).
+    """
+    x0 = np.atleast_2d(np.asarray(x0, dtype=float))
+    n = x0.shape[0]
+    dt = np.broadcast_to(np.asarray(dt_s, dtype=float), (n,))
+    # the stencil: x0, x0 + h_j e_j, x0 − h_j e_j for j = 1..6
+    E = np.diag(_FD_STEP)
+    X = np.concatenate([x0[:, None, :], x0[:, None, :] + E, x0[:, None, :] - E], axis=1)
+    r, v = propagate_states(X[..., :3].reshape(-1, 3), X[..., 3:].reshape(-1, 3),
+                            np.repeat(dt, 13), mu_m3_s2)
+    Y = np.concatenate([r, v], axis=1).reshape(n, 13, 6)
+    # Φ_ij = (x1_i(x0 + h_j e_j) − x1_i(x0 − h_j e_j)) / (2 h_j)
+    phi = np.swapaxes((Y[:, 1:7] - Y[:, 7:13]) / (2.0 * _FD_STEP[None, :, None]), 1, 2)
+    return Y[:, 0], phi
 
 
 def _solve_kepler(M: NDArray, e: float) -> NDArray:
