@@ -25,7 +25,7 @@ def test_no_forbidden_imports_in_source():
 
 def test_importing_estimators_loads_no_simulation_or_viewer_module():
     code = ("import sys, estimators.attitude, estimators.conventions, estimators.ephemeris, "
-            "estimators.kepler; print(','.join(sorted(m for m in sys.modules "
+            "estimators.kepler, estimators.lambert, estimators.filters; print(','.join(sorted(m for m in sys.modules "
             f"if m.split('.')[0] in {sorted(FORBIDDEN)!r})))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
