@@ -5,7 +5,8 @@ quoted numbers and wrong types are errors; every problem is one line
 ``FILE: key.path: what``, raised as :class:`~lmatt_sim.errors.InputError`):
 
 * ``lmatt-covariance-study/1`` — trajectory, guidance, Table I errors, instruments,
-  measurement schemes, the Table II and Table III grids (``docs/covariance-study.md``);
+  measurement schemes, the Table II and Table III grids (``docs/covariance-study.md``),
+  and optionally the ``montecarlo`` settings of ``lmatt montecarlo`` (``docs/montecarlo.md``);
 * ``lmatt-initial-covariance/1`` — one initial dispersion/uncertainty covariance at cutoff,
   as σ's and a correlation matrix, or as a list of independent error sources;
 * ``lmatt-65-EG-11-printed/1`` — the values printed in the note's Tables II and III.
@@ -33,7 +34,8 @@ from .sensors.schemes import Channel, MeasurementScheme
 from .yamlio import read_yaml, validation_problems
 
 __all__ = ["STUDY_FORMAT", "INITIAL_FORMAT", "PRINTED_FORMAT", "Study", "InitialCase",
-           "GuidanceSettings", "CriteriaSection", "PerformanceSection", "PrintedCriteria",
+           "GuidanceSettings", "CriteriaSection", "PerformanceSection", "MonteCarloSettings",
+           "MONTECARLO_CORRECTIONS", "MONTECARLO_IMU_ERRORS", "PrintedCriteria",
            "PrintedPerformance", "load_study", "load_initial_covariance", "DEFAULT_STUDY"]
 
 STUDY_FORMAT = "lmatt-covariance-study/1"
@@ -202,6 +204,19 @@ class _PerformanceSection(_Strict):
     intervals_s: Annotated[list[Pos], Field(min_length=1)] | None = None
 
 
+MONTECARLO_CORRECTIONS = ("own", "linear_schedule")
+MONTECARLO_IMU_ERRORS = ("per_correction", "constant")
+
+
+class _MonteCarlo(_Strict):
+    section: Name | None = None
+    case: Name | None = None
+    cases: Annotated[int, Field(ge=1)] = 200
+    seed: Annotated[int, Field(ge=0)] = 0
+    corrections: Literal["own", "linear_schedule"] = "own"
+    imu_errors: Literal["per_correction", "constant"] = "per_correction"
+
+
 class _Study(_Strict):
     format: Literal["lmatt-covariance-study/1"]
     title: Name
@@ -215,6 +230,7 @@ class _Study(_Strict):
     schemes: Annotated[dict[str, _Scheme], Field(min_length=1)]
     criteria_study: list[_CriteriaSection] = []
     performance_study: list[_PerformanceSection] = []
+    montecarlo: _MonteCarlo | None = None
 
 
 # ----------------------------------------------------------------- initial covariance schema
@@ -321,6 +337,24 @@ class PerformanceSection:
 
 
 @dataclass(frozen=True)
+class MonteCarloSettings:
+    """``lmatt montecarlo`` settings: the Table III ``section`` (scheme, criteria, angle σ
+    scale, report range) and initial-covariance ``case`` to simulate (None: to be given on
+    the command line), the number of ``cases`` and the study ``seed``; ``corrections``
+    ``"own"`` (each case applies the criteria to its own filter) or ``"linear_schedule"``
+    (midcourse corrections at the times the linear run makes them); ``imu_errors``
+    ``"per_correction"`` (independent at every burn, as the covariance study) or
+    ``"constant"`` (one scale factor and misalignment per case)."""
+
+    section: str | None = None
+    case: str | None = None
+    cases: int = 200
+    seed: int = 0
+    corrections: str = "own"
+    imu_errors: str = "per_correction"
+
+
+@dataclass(frozen=True)
 class PrintedCriteria:
     corrections: int | None
     dv_mid_fps: float | None
@@ -358,6 +392,7 @@ class Study:
     printed_source: str
     printed_criteria: dict[tuple, PrintedCriteria]
     printed_performance: dict[tuple, PrintedPerformance]
+    montecarlo: MonteCarloSettings = MonteCarloSettings()
 
 
 def criteria_key(table: str, case: str, ratio: float, deadband_fps: float) -> tuple:
@@ -555,6 +590,14 @@ def load_study(path: str | Path = DEFAULT_STUDY) -> Study:
                 if c not in doc.initial_covariances:
                     problems.append(f"{at}.cases[{j}]: unknown case {c!r} "
                                     f"(expected one of: {', '.join(doc.initial_covariances)})")
+    mc = doc.montecarlo or _MonteCarlo()
+    perf_ids = [s.id for s in doc.performance_study]
+    if mc.section is not None and mc.section not in perf_ids:
+        problems.append(f"{src}: montecarlo.section: unknown performance_study section "
+                        f"{mc.section!r} (expected one of: {', '.join(perf_ids) or 'none'})")
+    if mc.case is not None and mc.case not in doc.initial_covariances:
+        problems.append(f"{src}: montecarlo.case: unknown case {mc.case!r} "
+                        f"(expected one of: {', '.join(doc.initial_covariances)})")
     if problems:
         raise InputError(problems)
 
@@ -585,4 +628,6 @@ def load_study(path: str | Path = DEFAULT_STUDY) -> Study:
                                              s.report_range_ft * FT_M, tuple(s.cases),
                                              tuple(s.intervals_s) if s.intervals_s else None)
                           for s in doc.performance_study),
-        printed_source=printed_src, printed_criteria=pc, printed_performance=pp)
+        printed_source=printed_src, printed_criteria=pc, printed_performance=pp,
+        montecarlo=MonteCarloSettings(mc.section, mc.case, mc.cases, mc.seed, mc.corrections,
+                                      mc.imu_errors))

@@ -114,6 +114,14 @@ schemes:                         # section IV; angles from the inertial referenc
     channels:
       - {instrument: optical_tracker, measures: [elevation, azimuth], phases: [midcourse, terminal]}
 
+montecarlo:                      # `lmatt montecarlo` (docs/montecarlo.md): nonlinear validation
+  section: IIIf-1                # the Table III section simulated: scheme, criteria, report range
+  case: pgncs_da                 # the initial covariance (X0 = C0)
+  cases: 200                     # Monte Carlo cases
+  seed: 1965                     # study seed; case i draws from SeedSequence(seed, spawn_key=(i, .))
+  corrections: own               # own: each case's filter decides; linear_schedule: the linear run's times
+  imu_errors: per_correction     # per_correction (as the covariance study) or constant per case
+
 criteria_study:                  # Table II (PGNCS and MIT direct ascent)
   - id: IIa
     title: Radar, ratio variation, deadband 3 fps, 1 S.D. errors
