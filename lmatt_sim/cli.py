@@ -1,5 +1,5 @@
-"""The ``lmatt`` command line: ``estimate`` (68-FM-125 attitude) and ``covariance``
-(the 65-EG-11 covariance study).
+"""The ``lmatt`` command line: ``estimate`` (68-FM-125 attitude), ``covariance`` (the
+65-EG-11 covariance study) and ``montecarlo`` (its nonlinear Monte Carlo validation).
 
 Exit codes: 0 success; 2 invalid input (one line per problem on stderr, naming the file
 and key path); 3 the data cannot give an attitude.  Bad input never shows a traceback.
@@ -98,7 +98,44 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output directory (default: out/covariance)")
     c.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
     c.set_defaults(func=_cmd_covariance)
+
+    m = sub.add_parser("montecarlo", help="validate the covariance study by nonlinear Monte Carlo "
+                       "(truth, EKF navigation, Lambert and terminal guidance)",
+                       description="Simulate one measurement scheme x initial covariance of the "
+                       "65-EG-11 study case by case: nonlinear truth, an extended Kalman filter fed "
+                       "with sampled measurements, real midcourse (Lambert) and terminal corrections "
+                       "with execution and IMU errors; compare the sample RMS dispersions, "
+                       "navigation errors and delta-V with the linear covariance analysis.")
+    m.add_argument("study", nargs="?", metavar="STUDY.yaml",
+                   help="study file (lmatt-covariance-study/1; default: the built-in "
+                   "scenarios/covariance/study.yaml); its montecarlo section gives the defaults")
+    m.add_argument("--scheme", metavar="NAME", help="measurement scheme (its 1-sigma Table III "
+                   "section gives the criteria and report range)")
+    m.add_argument("--section", metavar="ID", help="Table III section instead of --scheme (e.g. IIIa-2)")
+    m.add_argument("--case", metavar="NAME", help="initial covariance case (e.g. pgncs_da)")
+    m.add_argument("--cases", type=_positive(int), metavar="N", help="number of Monte Carlo cases")
+    m.add_argument("--seed", type=_seed, metavar="S", help="study seed (non-negative integer)")
+    m.add_argument("--corrections", choices=["own", "linear_schedule"],
+                   help="own: each case's filter applies the midcourse criteria; linear_schedule: "
+                   "midcourse corrections at the linear run's times")
+    m.add_argument("--imu-errors", choices=["per_correction", "constant"],
+                   help="IMU scale factor and misalignment drawn per correction (as the covariance "
+                   "study) or once per case")
+    m.add_argument("--out", metavar="DIR", default="out/montecarlo",
+                   help="output directory (default: out/montecarlo)")
+    m.add_argument("--quiet", action="store_true", help="no progress and no summary")
+    m.set_defaults(func=_cmd_montecarlo)
     return p
+
+
+def _seed(text: str) -> int:
+    try:
+        x = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}") from None
+    if x < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+    return x
 
 
 def _cmd_estimate(args) -> int:
@@ -153,6 +190,59 @@ def _cmd_covariance(args) -> int:
         print(f"lmatt covariance: {len(res.runs)} runs; wrote {len(paths)} files to {args.out}")
         for i, (sid, label, ours, _, _) in enumerate(ranking, 1):
             print(f"  {i}. {label:28s} mean RMS total dV {ours:6.2f} fps ({sid})")
+    return EXIT_OK
+
+
+def _cmd_montecarlo(args) -> int:
+    import dataclasses
+
+    from .covariance_config import DEFAULT_STUDY, load_study
+    from .montecarlo import build_setup, nominal_section, run_montecarlo
+    from .montecarlo_report import write_outputs
+    from .montecarlo_stats import dv_statistics, report_comparison
+
+    if args.study is None and not DEFAULT_STUDY.is_file():
+        raise InputError(f"lmatt montecarlo: the built-in study {DEFAULT_STUDY} is not installed "
+                         "(run from a source checkout or give STUDY.yaml)")
+    study = load_study(args.study if args.study is not None else DEFAULT_STUDY)
+    st = study.montecarlo
+    if args.scheme is not None and args.section is not None:
+        raise InputError("--scheme, --section: give one of them, not both")
+    if args.scheme is not None:
+        if args.scheme not in study.schemes:
+            raise InputError(f"--scheme: unknown scheme {args.scheme!r} "
+                             f"(expected one of: {', '.join(study.schemes)})")
+        st = dataclasses.replace(st, section=nominal_section(study, args.scheme).id)
+    if args.section is not None:
+        ids = [s.id for s in study.performance]
+        if args.section not in ids:
+            raise InputError(f"--section: unknown performance_study section {args.section!r} "
+                             f"(expected one of: {', '.join(ids)})")
+        st = dataclasses.replace(st, section=args.section)
+    if args.case is not None:
+        if args.case not in study.cases:
+            raise InputError(f"--case: unknown case {args.case!r} "
+                             f"(expected one of: {', '.join(study.cases)})")
+        st = dataclasses.replace(st, case=args.case)
+    for name in ("cases", "seed", "corrections", "imu_errors"):
+        if getattr(args, name) is not None:
+            st = dataclasses.replace(st, **{name: getattr(args, name)})
+    setup = build_setup(study, st)
+    batch = run_montecarlo(setup, progress=not args.quiet)
+    try:
+        paths = write_outputs(setup, batch, args.out)
+    except OSError as exc:
+        raise InputError(f"--out: cannot write {args.out}: {exc.strerror or exc}") from None
+    if not args.quiet:
+        print(f"lmatt montecarlo: {setup.scheme_label}, {setup.case_label}, {len(batch.rows)} cases "
+              f"(seed {st.seed}, corrections {st.corrections}); wrote {len(paths)} files to {args.out}")
+        for c in report_comparison(setup, batch):
+            print(f"  {c.quantity:22s} MC {c.monte_carlo:9.3f} {c.unit:3s} linear {c.linear:9.3f}  "
+                  f"ratio {c.ratio:5.3f} +- {c.ratio_sigma:5.3f}")
+        dv = dv_statistics(setup, batch)["total"]
+        note = "" if dv["note_measure"] is None else f"note measure MC {dv['note_measure']:.2f}, "
+        print(f"  total dV (fps): MC mean {dv['mean']:.2f}, median {dv['p50']:.2f}, 90th pct "
+              f"{dv['p90']:.2f}; {note}linear RMS {dv['linear']:.2f}")
     return EXIT_OK
 
 

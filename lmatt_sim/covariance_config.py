@@ -590,14 +590,9 @@ def load_study(path: str | Path = DEFAULT_STUDY) -> Study:
                 if c not in doc.initial_covariances:
                     problems.append(f"{at}.cases[{j}]: unknown case {c!r} "
                                     f"(expected one of: {', '.join(doc.initial_covariances)})")
+    # montecarlo.section and .case are resolved by `lmatt montecarlo` (the command line may
+    # override them), so a study cut to fewer sections still loads for `lmatt covariance`
     mc = doc.montecarlo or _MonteCarlo()
-    perf_ids = [s.id for s in doc.performance_study]
-    if mc.section is not None and mc.section not in perf_ids:
-        problems.append(f"{src}: montecarlo.section: unknown performance_study section "
-                        f"{mc.section!r} (expected one of: {', '.join(perf_ids) or 'none'})")
-    if mc.case is not None and mc.case not in doc.initial_covariances:
-        problems.append(f"{src}: montecarlo.case: unknown case {mc.case!r} "
-                        f"(expected one of: {', '.join(doc.initial_covariances)})")
     if problems:
         raise InputError(problems)
 
