@@ -59,7 +59,7 @@ from .covariance_config import MonteCarloSettings, PerformanceSection, Study
 from .covariance_study import initial_covariance_mci, output_times, scheme_timeline
 from .errors import InputError
 from .progress import Progress
-from .sensors.rendezvous import AngleSigmaTable, Instrument, SigmaSpans
+from .sensors.rendezvous import Instrument, SigmaSpans
 
 __all__ = ["MonteCarloSetup", "MonteCarloBatch", "build_setup", "run_case", "run_cases",
            "run_montecarlo", "nominal_section", "case_seed", "ROW_FIELDS"]
@@ -89,10 +89,9 @@ def _scaled_instrument(inst: Instrument, eps: float, angle_scale: float) -> Inst
     def spans(s: SigmaSpans | None):
         return None if s is None else SigmaSpans(s.min_range_m, tuple(f * eps for f in s.fraction),
                                                  tuple(o * eps for o in s.offset))
+    # the angle σ table stays; its scale carries ε (and the section's 2σ/10σ factor)
     return dataclasses.replace(inst, range_sigma=spans(inst.range_sigma),
                                range_rate_sigma=spans(inst.range_rate_sigma),
-                               angle_sigma=inst.angle_sigma if isinstance(inst.angle_sigma, AngleSigmaTable)
-                               else inst.angle_sigma,
                                bias_sigma={q: b * eps for q, b in inst.bias_sigma.items()},
                                angle_sigma_scale=angle_scale * eps)
 
