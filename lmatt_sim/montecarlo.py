@@ -34,8 +34,9 @@ estimate = truth − e₀.  With the note's X0 = C0 the estimate starts on the r
 
 One pure entry point per case, :func:`run_case` (setup, seed) → a flat row of numbers; the
 batched :func:`run_cases` computes many cases in lock-step (vectorised over cases) and gives
-every case exactly the row :func:`run_case` gives it, since each case draws only from its
-own streams (:mod:`lmatt_sim.case_streams`).
+every case the row :func:`run_case` gives it (up to floating-point summation order, which
+BLAS varies with the batch size), since each case draws only from its own streams
+(:mod:`lmatt_sim.case_streams`).
 """
 
 from __future__ import annotations
