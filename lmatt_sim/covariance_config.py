@@ -17,6 +17,7 @@ returns SI objects (m, m/s, rad) ready for :mod:`estimators.covariance`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Literal
@@ -37,7 +38,8 @@ from .yamlio import read_yaml
 __all__ = ["STUDY_FORMAT", "INITIAL_FORMAT", "PRINTED_FORMAT", "Study", "InitialCase",
            "GuidanceSettings", "CriteriaSection", "PerformanceSection", "MonteCarloSettings",
            "MONTECARLO_CORRECTIONS", "MONTECARLO_IMU_ERRORS", "PrintedCriteria",
-           "PrintedPerformance", "load_study", "load_initial_covariance", "DEFAULT_STUDY"]
+           "PrintedPerformance", "load_study", "parse_study", "load_initial_covariance",
+           "DEFAULT_STUDY"]
 
 STUDY_FORMAT = "lmatt-covariance-study/1"
 INITIAL_FORMAT = "lmatt-initial-covariance/1"
@@ -412,10 +414,14 @@ def _validate(model, data, source: str):
         raise InputError(validation_problems(exc, source)) from None
 
 
-def load_initial_covariance(path: str | Path, case_id: str = "") -> InitialCase:
-    """Read one ``lmatt-initial-covariance/1`` file and return it in SI."""
+def load_initial_covariance(path: str | Path, case_id: str = "", *,
+                            reader: Callable[[Path], object] = read_yaml) -> InitialCase:
+    """Read one ``lmatt-initial-covariance/1`` file and return it in SI.
+
+    ``reader`` decodes a YAML file (default :func:`~lmatt_sim.yamlio.read_yaml`); a caching
+    reader lets many variants of a study share one reading of the files it names."""
     src = str(path)
-    doc = _validate(_Initial, read_yaml(path), src)
+    doc = _validate(_Initial, reader(Path(path)), src)
     problems = []
     sig_form = [doc.sigma_position_ft, doc.sigma_velocity_fps, doc.correlation]
     if doc.error_sources is not None and any(x is not None for x in sig_form):
@@ -481,9 +487,10 @@ def _instrument(name: str, d: _Instrument) -> Instrument:
     return Instrument(name, d.max_range_nmi * NMI_M, d.min_range_nmi * NMI_M, rs, rrs, ang, bias)
 
 
-def _printed(path: Path, study_src: str, sections: dict[str, str], cases: set[str]):
+def _printed(path: Path, study_src: str, sections: dict[str, str], cases: set[str],
+             reader: Callable[[Path], object] = read_yaml):
     src = str(path)
-    doc = _validate(_Printed, read_yaml(path), src)
+    doc = _validate(_Printed, reader(path), src)
     problems = []
     crit, perf = {}, {}
     for kind, rows, out in (("criteria", doc.criteria, crit), ("performance", doc.performance, perf)):
@@ -515,10 +522,18 @@ def _printed(path: Path, study_src: str, sections: dict[str, str], cases: set[st
 def load_study(path: str | Path = DEFAULT_STUDY) -> Study:
     """Read and validate a study file, its initial covariance files and printed values."""
     path = Path(path)
-    src = str(path)
-    doc = _validate(_Study, read_yaml(path), src)
+    return parse_study(read_yaml(path), str(path), path.parent)
+
+
+def parse_study(data, source: str, base_dir: str | Path, *,
+                reader: Callable[[Path], object] = read_yaml) -> Study:
+    """Validate a decoded study document (``source`` names it in messages); the initial
+    covariance and printed-values files it names are read relative to ``base_dir`` with
+    ``reader``.  Raises :class:`InputError`, one line per problem."""
+    src = str(source)
+    doc = _validate(_Study, data, src)
     problems: list[str] = []
-    here = path.parent
+    here = Path(base_dir)
 
     tr = doc.trajectory
     r_cut = R_MOON_M + tr.cutoff_altitude_ft * FT_M
@@ -574,7 +589,7 @@ def load_study(path: str | Path = DEFAULT_STUDY) -> Study:
             problems.append(f"{src}: initial_covariances.{name}.file: no such file {str(f)!r}")
             continue
         try:
-            cases[name] = load_initial_covariance(f, name)
+            cases[name] = load_initial_covariance(f, name, reader=reader)
         except InputError as exc:
             problems += exc.problems
 
@@ -603,7 +618,8 @@ def load_study(path: str | Path = DEFAULT_STUDY) -> Study:
         if not (here / doc.printed_values).is_file():
             raise InputError(f"{src}: printed_values: no such file "
                              f"{str(here / doc.printed_values)!r}")
-        printed_src, pc, pp = _printed(here / doc.printed_values, src, sections, set(cases))
+        printed_src, pc, pp = _printed(here / doc.printed_values, src, sections, set(cases),
+                                       reader)
 
     se = doc.system_errors
     return Study(

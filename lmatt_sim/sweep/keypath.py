@@ -1,0 +1,85 @@
+"""Dotted key paths into a decoded YAML document: ``radar.k1_mrad``, ``passes[0].half_window_s``,
+``lm_vectors.AGS.sigma_m``.
+
+A path is a sequence of mapping keys (separated by dots) and list indices (``[i]``).
+:func:`set_path` writes a value into a deep copy of a document: missing mappings along the
+path are created (a key the base document leaves at its default is still sweepable), a
+list index must exist.  Whether the key itself is valid is the base parser's business:
+after the override the document is validated as a whole, and a misspelt key is reported
+as an unknown key there.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+
+__all__ = ["KeyPathError", "parse_path", "format_path", "set_path", "apply_overrides"]
+
+_PART = re.compile(r"([A-Za-z0-9_\-]+)((?:\[\d+\])*)")
+
+
+class KeyPathError(ValueError):
+    """A key path that is malformed or cannot be followed in the document (one line)."""
+
+
+def parse_path(path: str) -> tuple[str | int, ...]:
+    """``"passes[0].half_window_s"`` → ``("passes", 0, "half_window_s")``."""
+    if not isinstance(path, str) or not path:
+        raise KeyPathError("a key path must be a non-empty string")
+    out: list[str | int] = []
+    for piece in path.split("."):
+        m = _PART.fullmatch(piece)
+        if m is None:
+            raise KeyPathError(f"malformed key path {path!r} (expected keys separated by dots, "
+                               "list items as [i], e.g. passes[0].half_window_s)")
+        out.append(m.group(1))
+        out += [int(i) for i in re.findall(r"\[(\d+)\]", m.group(2))]
+    return tuple(out)
+
+
+def format_path(parts) -> str:
+    """Inverse of :func:`parse_path`."""
+    s = ""
+    for p in parts:
+        s += f"[{p}]" if isinstance(p, int) else (f".{p}" if s else p)
+    return s
+
+
+def set_path(doc, parts: tuple, value):
+    """Set ``value`` at ``parts`` in ``doc`` in place; raise :class:`KeyPathError` if the
+    path runs into a scalar or past the end of a list."""
+    if not parts:
+        raise KeyPathError("empty key path")
+    node = doc
+    for i, part in enumerate(parts):
+        last = i == len(parts) - 1
+        where = format_path(parts[:i]) or "the document"
+        if isinstance(part, int):
+            if not isinstance(node, list):
+                raise KeyPathError(f"{format_path(parts)}: {where} is not a list")
+            if part >= len(node):
+                raise KeyPathError(f"{format_path(parts)}: {where} has {len(node)} item(s), "
+                                   f"no [{part}]")
+            if last:
+                node[part] = value
+            else:
+                node = node[part]
+            continue
+        if not isinstance(node, dict):
+            raise KeyPathError(f"{format_path(parts)}: {where} is not a mapping")
+        if last:
+            node[part] = value
+        else:
+            if part not in node or node[part] is None:
+                node[part] = [] if isinstance(parts[i + 1], int) else {}
+            node = node[part]
+    return doc
+
+
+def apply_overrides(doc: dict, overrides: dict[str, object]) -> dict:
+    """A deep copy of ``doc`` with each ``key path → value`` of ``overrides`` applied in order."""
+    out = copy.deepcopy(doc)
+    for path, value in overrides.items():
+        set_path(out, parse_path(path), copy.deepcopy(value))
+    return out
