@@ -1,5 +1,6 @@
 """The ``lmatt`` command line: ``estimate`` (68-FM-125 attitude), ``covariance`` (the
-65-EG-11 covariance study) and ``montecarlo`` (its nonlinear Monte Carlo validation).
+65-EG-11 covariance study), ``montecarlo`` (its nonlinear Monte Carlo validation) and
+``sweep`` (parameter sweeps and Monte Carlo runs of any of them on dask).
 
 Exit codes: 0 success; 2 invalid input (one line per problem on stderr, naming the file
 and key path); 3 the data cannot give an attitude.  Bad input never shows a traceback.
@@ -125,6 +126,31 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output directory (default: out/montecarlo)")
     m.add_argument("--quiet", action="store_true", help="no progress and no summary")
     m.set_defaults(func=_cmd_montecarlo)
+
+    w = sub.add_parser("sweep", help="run a parameter sweep or Monte Carlo of an attitude scenario "
+                       "or the covariance study on dask (lmatt-sweep/1 file)",
+                       description="Validate every case of an lmatt-sweep/1 file, run them on a "
+                       "local dask cluster (or an existing one), stream one row per case into a "
+                       "Parquet dataset in DIR/rows, and write a summary report (DIR/report.md "
+                       "and DIR/figures). Failed cases are recorded, not fatal; --resume runs "
+                       "only the cases not yet in DIR.")
+    w.add_argument("sweep", metavar="SWEEP.yaml", help="sweep file (lmatt-sweep/1)")
+    where = w.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                       help="run on an existing dask cluster (started with `dask scheduler` and "
+                       "`dask worker`) instead of a local one")
+    where.add_argument("--workers", type=_positive(int), metavar="N",
+                       help="local cluster: N worker processes of one thread (default: the "
+                       "number of CPUs)")
+    w.add_argument("--out", metavar="DIR", help="output directory (default: out/sweep/<name of "
+                   "the sweep file>)")
+    w.add_argument("--resume", action="store_true",
+                   help="continue the sweep recorded in DIR: skip its finished cases")
+    w.add_argument("--settle-cache", metavar="DIR", help="attitude scenarios: directory of settled "
+                   "LM states shared by the workers (default: DIR/settle-cache; 'none' disables)")
+    w.add_argument("--no-report", action="store_true", help="do not write the summary report")
+    w.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+    w.set_defaults(func=_cmd_sweep)
     return p
 
 
@@ -243,6 +269,26 @@ def _cmd_montecarlo(args) -> int:
         note = "" if dv["note_measure"] is None else f"note measure MC {dv['note_measure']:.2f}, "
         print(f"  total dV (fps): MC mean {dv['mean']:.2f}, median {dv['p50']:.2f}, 90th pct "
               f"{dv['p90']:.2f}; {note}linear RMS {dv['linear']:.2f}")
+    return EXIT_OK
+
+
+def _cmd_sweep(args) -> int:
+    from pathlib import Path
+
+    from .sweep import run_sweep_file
+
+    out = Path(args.out) if args.out else Path("out") / "sweep" / Path(args.sweep).stem
+    res = run_sweep_file(args.sweep, out, scheduler=args.scheduler, workers=args.workers,
+                         resume=args.resume, settle_cache=args.settle_cache,
+                         report=not args.no_report, progress=not args.quiet)
+    if not args.quiet:
+        s = res.summary
+        where = f" on {s.workers} worker(s)" if s.run_cases else ""
+        print(f"lmatt sweep: {s.total_cases} cases ({s.skipped_cases} done before, {s.run_cases} "
+              f"run now, {s.failed_cases} failed) in {s.wall_s:.1f} s{where}; "
+              f"results in {out / 'rows'}")
+        if res.report:
+            print(f"  report: {res.report[0]}")
     return EXIT_OK
 
 

@@ -25,6 +25,7 @@ import time
 import uuid
 from dataclasses import dataclass
 
+from ..errors import InputError
 from ..progress import Progress
 from .plan import Plan, Task
 from .store import ResultsStore
@@ -103,7 +104,10 @@ def connect(scheduler: str | None, workers: int | None):
     """A (client, cluster) pair: a LocalCluster unless ``scheduler`` gives an address."""
     from distributed import Client, LocalCluster
     if scheduler is not None:
-        client = Client(scheduler, timeout="30s")
+        try:
+            client = Client(scheduler, timeout="30s")
+        except (OSError, ValueError, TypeError) as exc:
+            raise InputError(f"--scheduler: cannot connect to {scheduler}: {exc}") from None
         return client, None
     n = workers or max(1, (os.cpu_count() or 1))
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,

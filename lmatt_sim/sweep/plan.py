@@ -25,7 +25,7 @@ from .spec import SweepSpec
 
 __all__ = ["Task", "Plan", "plan_sweep", "describe_values", "MAX_PROBLEM_CASES"]
 
-#: invalid cases reported in full before the rest are counted
+#: distinct problems reported before the rest are counted
 MAX_PROBLEM_CASES = 10
 
 
@@ -94,41 +94,44 @@ def plan_sweep(spec: SweepSpec, kind: Kind | None = None) -> Plan:
             where = f"parameters[{idx}].key" if idx is not None else "parameters"
             raise InputError(f"{spec.source}: {where}: {exc} (in {base.source})") from None
     objects: dict[str, object] = {}
-    failures: dict[str, tuple[int, list[str]]] = {}
-    fail_count: dict[str, int] = {}
+    invalid: set[str] = set()
+    # distinct problems (without their case prefix) → (first case, its line, cases affected)
+    problems: dict[str, list] = {}
+    n_invalid = 0
     case_object = []
     for c in cases:
         dkey = digest(canonical_json(c.values))
         case_object.append(dkey)
         if dkey in objects:
             continue
-        if dkey in failures:
-            fail_count[dkey] += 1
-            continue
         source = f"{spec.source}: case {c.index} ({describe_values(c.values)})" if c.values \
             else f"{spec.source}: base {base.source}"
+        if dkey in invalid:
+            n_invalid += 1
+            continue
         try:
             doc = apply_overrides(base.document, c.values)
             objects[dkey] = kind.parse(base, doc, source)
+            continue
         except KeyPathError as exc:
-            failures[dkey], fail_count[dkey] = (c.index, [f"{source}: {exc}"]), 1
+            lines = [f"{source}: {exc}"]
         except InputError as exc:
-            failures[dkey], fail_count[dkey] = (c.index, exc.problems), 1
-    if failures:
-        lines: list[str] = []
-        for n, (dkey, (i, problems)) in enumerate(failures.items()):
+            lines = exc.problems
+        invalid.add(dkey)
+        n_invalid += 1
+        for line in lines:
+            what = line[len(source) + 2:] if line.startswith(source + ": ") else line
+            entry = problems.setdefault(what, [c.index, line, 0])
+            entry[2] += 1
+    if problems:
+        out: list[str] = []
+        for n, (first, line, count) in enumerate(problems.values()):
             if n == MAX_PROBLEM_CASES:
-                rest = sum(fail_count[k] for k in list(failures)[n:])
-                lines.append(f"{spec.source}: ... and {rest} more invalid case(s)")
+                out.append(f"{spec.source}: ... and {len(problems) - n} more distinct problem(s)")
                 break
-            more = fail_count[dkey] - 1
-            lines += problems
-            if more:
-                lines.append(f"{spec.source}: case {i}: {more} more case(s) with the same values "
-                             "(other repetitions)")
-        total = sum(fail_count.values())
-        lines.append(f"{spec.source}: {total} of {len(cases)} case(s) invalid; nothing was run")
-        raise InputError(lines)
+            out.append(line + (f" (and {count - 1} more case(s) with this problem)" if count > 1 else ""))
+        out.append(f"{spec.source}: {n_invalid} of {len(cases)} case(s) invalid; nothing was run")
+        raise InputError(out)
     keys = [digest(base.digest, kind.name, canonical_json(c.values),
                    str(c.seed) if kind.uses_seed else "-") for c in cases]
     per_task = spec.cases_per_task or kind.default_cases_per_task

@@ -120,6 +120,12 @@ class ResultsStore:
         Without ``resume`` a directory that already holds a sweep is refused; with it, the
         recorded cases must be the ones the sweep file defines now (same base files,
         values and seeds), else :class:`InputError`."""
+        try:
+            return self._open(resume)
+        except OSError as exc:
+            raise InputError(f"--out: cannot write {self.out}: {exc.strerror or exc}") from None
+
+    def _open(self, resume: bool) -> set[int]:
         man = self.out / "sweep.json"
         if man.exists():
             if not resume:
@@ -179,7 +185,10 @@ class ResultsStore:
                 raise ValueError(f"row columns {sorted(extra)} are not in the results schema")
         table = pa.Table.from_pylist(rows, schema=self.schema)
         path = self.rows_dir / f"{name}.parquet"
-        write_bytes_atomic(path, self._table_bytes(table))
+        try:
+            write_bytes_atomic(path, self._table_bytes(table))
+        except OSError as exc:
+            raise InputError(f"--out: cannot write {path}: {exc.strerror or exc}") from None
         return path
 
     @staticmethod

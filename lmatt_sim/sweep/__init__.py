@@ -1,0 +1,58 @@
+"""Parameter sweeps and Monte Carlo runs on dask: ``lmatt sweep SWEEP.yaml``.
+
+One concept per module: :mod:`.spec` the sweep file, :mod:`.keypath` dotted key paths,
+:mod:`.cases` case numbering, values and seeds, :mod:`.kinds` what a case of each base
+kind runs, :mod:`.plan` validation of every case and the tasks, :mod:`.execute` dask,
+:mod:`.store` the Parquet results, :mod:`.report` the summary.  ``docs/sweeps.md``
+describes the file format, the seeds, the dataset and the report.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from .cases import Case, case_seed, enumerate_cases
+from .execute import ExecutionSummary, execute
+from .plan import Plan, plan_sweep
+from .spec import SweepSpec, load_sweep, parse_sweep
+from .store import ResultsStore, read_results
+
+__all__ = ["SweepSpec", "load_sweep", "parse_sweep", "Case", "case_seed", "enumerate_cases",
+           "Plan", "plan_sweep", "ResultsStore", "read_results", "execute",
+           "ExecutionSummary", "SweepRun", "run_sweep_file"]
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    """What :func:`run_sweep_file` did: the plan, the execution summary, the report files."""
+
+    plan: Plan
+    summary: ExecutionSummary
+    report: list[Path]
+
+
+def run_sweep_file(path: str | Path, out_dir: str | Path, *, scheduler: str | None = None,
+                   workers: int | None = None, resume: bool = False,
+                   settle_cache: str | None = None, report: bool = True,
+                   progress: bool = True, client=None) -> SweepRun:
+    """Validate, run and report the sweep in ``path`` into ``out_dir`` (``lmatt sweep``).
+
+    ``settle_cache``: directory of settled LM states for attitude scenarios (default
+    ``out_dir/settle-cache``; ``"none"`` disables).  Raises :class:`InputError` for bad
+    input (the sweep file, any case, the output directory, an unreachable scheduler).
+    """
+    spec = load_sweep(path)
+    plan = plan_sweep(spec)
+    out = Path(out_dir)
+    store = ResultsStore(out, plan)
+    cache = None
+    if spec.kind == "scenario" and settle_cache != "none":
+        cache = str((Path(settle_cache) if settle_cache else out / "settle-cache").resolve())
+    summary = execute(plan, store, scheduler=scheduler, workers=workers, resume=resume,
+                      progress=progress, settle_cache=cache, client=client)
+    files = []
+    if report:
+        from .report import write_report
+        files = write_report(out)
+    return SweepRun(plan, summary, files)
