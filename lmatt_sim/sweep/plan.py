@@ -94,7 +94,7 @@ def plan_sweep(spec: SweepSpec, kind: Kind | None = None) -> Plan:
             where = f"parameters[{idx}].key" if idx is not None else "parameters"
             raise InputError(f"{spec.source}: {where}: {exc} (in {base.source})") from None
     objects: dict[str, object] = {}
-    invalid: set[str] = set()
+    invalid: dict[str, list[str]] = {}      # document key → its problems (as keyed below)
     # distinct problems (without their case prefix) → (first case, its line, cases affected)
     problems: dict[str, list] = {}
     n_invalid = 0
@@ -108,6 +108,8 @@ def plan_sweep(spec: SweepSpec, kind: Kind | None = None) -> Plan:
             else f"{spec.source}: base {base.source}"
         if dkey in invalid:
             n_invalid += 1
+            for what in invalid[dkey]:
+                problems[what][2] += 1
             continue
         try:
             doc = apply_overrides(base.document, c.values)
@@ -117,12 +119,13 @@ def plan_sweep(spec: SweepSpec, kind: Kind | None = None) -> Plan:
             lines = [f"{source}: {exc}"]
         except InputError as exc:
             lines = exc.problems
-        invalid.add(dkey)
         n_invalid += 1
+        invalid[dkey] = []
         for line in lines:
             what = line[len(source) + 2:] if line.startswith(source + ": ") else line
             entry = problems.setdefault(what, [c.index, line, 0])
             entry[2] += 1
+            invalid[dkey].append(what)
     if problems:
         out: list[str] = []
         for n, (first, line, count) in enumerate(problems.values()):

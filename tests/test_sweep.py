@@ -1,0 +1,240 @@
+"""lmatt sweep without a cluster: the file format, key paths, case seeds, validation of every
+case, the results store and resume bookkeeping, and the worker-side task function."""
+
+from __future__ import annotations
+
+import textwrap
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from lmatt_sim.cli import main
+from lmatt_sim.errors import InputError
+from lmatt_sim.montecarlo import build_setup, run_case
+from lmatt_sim.sweep import enumerate_cases, load_sweep, parse_sweep, plan_sweep
+from lmatt_sim.sweep.cases import case_seed
+from lmatt_sim.sweep.execute import _rows, run_task
+from lmatt_sim.sweep.keypath import KeyPathError, apply_overrides, format_path, parse_path
+from lmatt_sim.sweep.kinds import get_kind
+from lmatt_sim.sweep.store import ResultsStore
+
+
+def _sweep(tmp_path, body: str, name: str = "sweep.yaml"):
+    p = tmp_path / name
+    p.write_text(body)
+    return p
+
+
+HEAD = """\
+format: lmatt-sweep/1
+description: test sweep
+seed: 11
+"""
+
+
+# -- key paths ------------------------------------------------------------------------------
+def test_key_paths_round_trip_and_apply():
+    parts = parse_path("passes[0].half_window_s")
+    assert parts == ("passes", 0, "half_window_s")
+    assert format_path(parts) == "passes[0].half_window_s"
+    doc = {"passes": [{"id": "RR1"}], "radar": {"k1_mrad": 1.0}}
+    out = apply_overrides(doc, {"passes[0].half_window_s": 300.0, "radar.k1_mrad": 2.0,
+                                "imu.bias_cm_s2": [1.0, 0.0, 0.0]})
+    assert out == {"passes": [{"id": "RR1", "half_window_s": 300.0}],
+                   "radar": {"k1_mrad": 2.0}, "imu": {"bias_cm_s2": [1.0, 0.0, 0.0]}}
+    assert doc == {"passes": [{"id": "RR1"}], "radar": {"k1_mrad": 1.0}}   # not mutated
+
+
+@pytest.mark.parametrize("path, message", [("passes[3].id", "has 1 item"),
+                                           ("radar.k1_mrad.x", "not a mapping"),
+                                           ("radar[0]", "not a list")])
+def test_key_paths_that_cannot_be_followed(path, message):
+    with pytest.raises(KeyPathError, match=message):
+        apply_overrides({"passes": [{"id": "RR1"}], "radar": {"k1_mrad": 1.0}}, {path: 1.0})
+
+
+@pytest.mark.parametrize("bad", ["", "a..b", "a.[0]", "a b", "a[x]"])
+def test_malformed_key_paths(bad):
+    with pytest.raises(KeyPathError):
+        parse_path(bad)
+
+
+# -- the sweep file -------------------------------------------------------------------------
+@pytest.mark.parametrize("body, expect", [
+    ("base: {kind: covariance, file: study}\nbogus: 1\n", "bogus: unknown key"),
+    ("base: {kind: covariance, file: study}\nrepetitions: '3'\n", "repetitions: expected an integer"),
+    ("base: {kind: nonsense, file: study}\n", "base.kind"),
+    ("base: {kind: covariance, file: study}\nparameters: [{key: a.b, values: [1], uniform: {low: 0, high: 1}}]\n",
+     "parameters[0]: give exactly one of"),
+    ("base: {kind: covariance, file: study}\nparameters: [{key: a.b, values: [1.0, .nan]}]\n",
+     "parameters[0].values[1]: not a finite number"),
+    ("base: {kind: covariance, file: study}\nparameters: [{key: a.b, range: {start: 0.0, stop: 1.0, num: 3, spacing: log}}]\n",
+     "parameters[0].range: log spacing needs start and stop above 0"),
+    ("base: {kind: covariance, file: study}\nparameters: [{key: a.b, uniform: {low: 2.0, high: 1.0}}]\n",
+     "parameters[0].uniform: high (1.0) must be above low (2.0)"),
+    ("base: {kind: scenario, file: nominal}\nparameters: [{key: seed, values: [1, 2]}]\n",
+     "parameters[0].key: 'seed' is set by the sweep itself"),
+    ("base: {kind: covariance, file: study}\nparameters: [{key: a.b, values: [1]}, {key: a.b, values: [2]}]\n",
+     "parameters[1].key: 'a.b' is swept twice"),
+    ("base: {kind: covariance, file: study}\nparameters: [{key: 'a..b', values: [1]}]\n",
+     "parameters[0].key: malformed key path"),
+])
+def test_bad_sweep_files_name_file_and_key(tmp_path, body, expect):
+    p = _sweep(tmp_path, HEAD + body)
+    with pytest.raises(InputError) as ei:
+        load_sweep(p)
+    text = "\n".join(ei.value.problems)
+    assert expect in text
+    assert all(line.startswith(str(p)) for line in ei.value.problems)
+
+
+def test_grids_and_ranges(tmp_path):
+    spec = load_sweep(_sweep(tmp_path, HEAD + textwrap.dedent("""\
+        base: {kind: covariance, file: study}
+        repetitions: 2
+        parameters:
+          - {key: a.x, values: [1, 2, 3]}
+          - {key: a.y, range: {start: 1.0, stop: 100.0, num: 3, spacing: log}}
+          - {key: a.z, range: {start: 0.0, stop: 1.0, num: 5}}
+        """)))
+    assert spec.n_points == 3 * 3 * 5 and spec.n_cases == 90
+    assert spec.grid[1].values == pytest.approx((1.0, 10.0, 100.0))
+    assert spec.grid[2].values == pytest.approx((0.0, 0.25, 0.5, 0.75, 1.0))
+    cases = enumerate_cases(spec)
+    # first parameter slowest; case i = repetition * points + point
+    assert [c.values["a.x"] for c in cases[:16:15]] == [1, 2]
+    assert cases[45].repetition == 1 and cases[45].point == 0
+
+
+# -- seeds ----------------------------------------------------------------------------------
+def _spec(tmp_path, extra: str, name="s.yaml"):
+    return load_sweep(_sweep(tmp_path, HEAD + "base: {kind: covariance, file: study}\n" + extra, name))
+
+
+def test_case_seeds_do_not_depend_on_the_number_of_cases(tmp_path):
+    grid = "parameters:\n  - {key: a.x, values: [1, 2]}\n  - {key: a.u, uniform: {low: 0.0, high: 1.0}}\n"
+    few = enumerate_cases(_spec(tmp_path, "repetitions: 3\n" + grid, "a.yaml"))
+    many = enumerate_cases(_spec(tmp_path, "repetitions: 7\n" + grid, "b.yaml"))
+    assert [(c.seed, c.values) for c in few] == [(c.seed, c.values) for c in many[:len(few)]]
+    assert len({c.seed for c in many}) == len(many)                 # independent seeds differ
+    assert few[0].seed == case_seed(11, 0)
+    ss = np.random.SeedSequence(11, spawn_key=(5,))
+    assert many[5].seed == int(ss.generate_state(1, np.uint64)[0]) >> 1
+
+
+def test_adding_a_parameter_keeps_the_others_draws_and_the_seeds(tmp_path):
+    one = enumerate_cases(_spec(tmp_path, "repetitions: 20\nparameters:\n"
+                                "  - {key: a.u, normal: {mean: 1.0, sigma: 0.5, low: 0.0}}\n", "a.yaml"))
+    two = enumerate_cases(_spec(tmp_path, "repetitions: 20\nparameters:\n"
+                                "  - {key: a.v, choice: {values: [x, y]}}\n"
+                                "  - {key: a.u, normal: {mean: 1.0, sigma: 0.5, low: 0.0}}\n", "b.yaml"))
+    assert [c.values["a.u"] for c in one] == [c.values["a.u"] for c in two]
+    assert [c.seed for c in one] == [c.seed for c in two]
+    assert min(c.values["a.u"] for c in one) >= 0.0                   # truncated below
+    assert {c.values["a.v"] for c in two} == {"x", "y"}
+
+
+def test_common_seeds_share_a_seed_across_grid_points(tmp_path):
+    cases = enumerate_cases(_spec(tmp_path, "repetitions: 3\nseeds: common\nparameters:\n"
+                                  "  - {key: a.x, values: [1, 2, 3, 4]}\n"))
+    by_rep = {}
+    for c in cases:
+        by_rep.setdefault(c.repetition, set()).add(c.seed)
+    assert all(len(s) == 1 for s in by_rep.values())
+    assert len({next(iter(s)) for s in by_rep.values()}) == 3
+
+
+# -- validation of every case ----------------------------------------------------------------
+def test_an_invalid_case_stops_the_sweep_before_anything_runs(tmp_path, capsys):
+    p = _sweep(tmp_path, HEAD + textwrap.dedent("""\
+        base: {kind: covariance, file: study}
+        repetitions: 2
+        parameters:
+          - {key: system_errors.tailoff_fps, values: [0.5, -1.0]}
+          - {key: montecarlo.case, values: [pgncs_da]}
+        """))
+    out = tmp_path / "out"
+    rc = main(["sweep", str(p), "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert "Traceback" not in err
+    assert f"{p}: case 1 (system_errors.tailoff_fps = -1, montecarlo.case = 'pgncs_da'): " \
+           "system_errors.tailoff_fps: input should be greater than or equal to 0" in err
+    assert "(and 1 more case(s) with this problem)" in err
+    assert "2 of 4 case(s) invalid; nothing was run" in err
+    assert not out.exists()
+
+
+def test_a_key_the_base_does_not_have_is_an_unknown_key(tmp_path):
+    p = _sweep(tmp_path, HEAD + "base: {kind: covariance, file: study}\n"
+               "parameters: [{key: system_errors.tailof_fps, values: [0.5]}]\n")
+    with pytest.raises(InputError) as ei:
+        plan_sweep(load_sweep(p))
+    assert "system_errors.tailof_fps: unknown key" in ei.value.problems[0]
+
+
+def test_a_missing_base_file(tmp_path):
+    p = _sweep(tmp_path, HEAD + "base: {kind: montecarlo, file: no/such.yaml}\n")
+    with pytest.raises(InputError, match=r"base.file: no such study file"):
+        plan_sweep(load_sweep(p))
+
+
+# -- kinds and the task function -------------------------------------------------------------
+def test_a_montecarlo_sweep_case_is_that_seed_s_montecarlo_case(tmp_path):
+    p = _sweep(tmp_path, HEAD + "base: {kind: montecarlo, file: study}\nrepetitions: 3\n", "mc.yaml")
+    plan = plan_sweep(load_sweep(p))
+    items = [(plan.case_object[0], plan.objects[plan.case_object[0]],
+              [(c.index, c.seed) for c in plan.cases])]
+    out = run_task(plan.kind, items, {})
+    setup = build_setup(plan.objects[plan.case_object[0]])
+    for c in plan.cases:
+        rows, err, _ = out[c.index]
+        assert err is None
+        alone = run_case(setup, c.seed)          # = case 0 of `lmatt montecarlo --seed SEED`
+        # equal to summation order (BLAS varies it with the batch size)
+        for k in ("dv_total_fps", "nav_pos_ft", "nees_pos", "midcourse_corrections"):
+            assert rows[0][k] == pytest.approx(alone[k], rel=1e-6), k
+        assert rows[0]["nav_pos_ft"] != pytest.approx(run_case(setup, c.seed + 1)["nav_pos_ft"],
+                                                      rel=1e-3)
+
+
+def test_a_case_that_raises_is_recorded_with_its_error(tmp_path):
+    p = _sweep(tmp_path, HEAD + "base: {kind: covariance, file: study}\n"
+               "parameters: [{key: trajectory.csm_altitude_nmi, values: [80.0, 8.3]}]\n")
+    plan = plan_sweep(load_sweep(p))
+    items = [(plan.case_object[i], plan.objects[plan.case_object[i]], [(i, plan.cases[i].seed)])
+             for i in (0, 1)]
+    out = run_task(plan.kind, items, {})
+    assert out[0][1] is None and out[0][0][0]["dv_total_fps"] > 0
+    assert out[1][0] is None and out[1][1].startswith("ValueError: the reference never reaches")
+    store = ResultsStore(tmp_path / "o", plan)
+    store.open(False)
+    rows, failed = _rows(store, [0, 1], out)
+    assert failed == 1
+    f = store.write_task("t", rows)
+    t = pq.read_table(f)
+    assert t.column("case_status").to_pylist() == ["ok", "failed"]
+    assert t.column("dv_total_fps").to_pylist()[1] is None
+    assert t.column("param.trajectory.csm_altitude_nmi").to_pylist() == [80.0, 8.3]
+
+
+def test_resume_refuses_a_changed_sweep(tmp_path):
+    a = _sweep(tmp_path, HEAD + "base: {kind: covariance, file: study}\n"
+               "parameters: [{key: system_errors.tailoff_fps, values: [0.5, 1.0]}]\n", "a.yaml")
+    out = tmp_path / "o"
+    ResultsStore(out, plan_sweep(load_sweep(a))).open(False)
+    with pytest.raises(InputError, match="already holds a sweep"):
+        ResultsStore(out, plan_sweep(load_sweep(a))).open(False)
+    assert ResultsStore(out, plan_sweep(load_sweep(a))).open(True) == set()
+    b = _sweep(tmp_path, HEAD + "base: {kind: covariance, file: study}\n"
+               "parameters: [{key: system_errors.tailoff_fps, values: [0.5, 2.0]}]\n", "b.yaml")
+    with pytest.raises(InputError, match=r"--resume: .* holds a different sweep: 1 recorded case"):
+        ResultsStore(out, plan_sweep(load_sweep(b))).open(True)
+
+
+def test_the_kinds_declare_their_columns():
+    for name in ("covariance", "montecarlo"):
+        k = get_kind(name)
+        assert set(k.metrics) <= set(k.columns)
+        assert set(k.columns.values()) <= {"int64", "float64", "string", "bool"}
