@@ -14,7 +14,7 @@ from lmatt_sim.errors import InputError
 from lmatt_sim.montecarlo import build_setup, run_case
 from lmatt_sim.sweep import enumerate_cases, load_sweep, parse_sweep, plan_sweep
 from lmatt_sim.sweep.cases import case_seed
-from lmatt_sim.sweep.execute import _rows, run_task
+from lmatt_sim.sweep.engine import _rows, run_task
 from lmatt_sim.sweep.keypath import KeyPathError, apply_overrides, format_path, parse_path
 from lmatt_sim.sweep.kinds import get_kind
 from lmatt_sim.sweep.store import ResultsStore

@@ -2,7 +2,7 @@
 
 One concept per module: :mod:`.spec` the sweep file, :mod:`.keypath` dotted key paths,
 :mod:`.cases` case numbering, values and seeds, :mod:`.kinds` what a case of each base
-kind runs, :mod:`.plan` validation of every case and the tasks, :mod:`.execute` dask,
+kind runs, :mod:`.plan` validation of every case and the tasks, :mod:`.engine` dask,
 :mod:`.store` the Parquet results, :mod:`.report` the summary.  ``docs/sweeps.md``
 describes the file format, the seeds, the dataset and the report.
 """
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .cases import Case, case_seed, enumerate_cases
-from .execute import ExecutionSummary, execute
+from .engine import ExecutionSummary, execute
 from .plan import Plan, plan_sweep
 from .spec import SweepSpec, load_sweep, parse_sweep
 from .store import ResultsStore, read_results

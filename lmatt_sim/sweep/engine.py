@@ -34,6 +34,8 @@ __all__ = ["run_task", "execute", "ExecutionSummary", "connect"]
 
 #: tasks kept queued per worker beyond the running one
 WINDOW_PER_WORKER = 3
+#: seconds to wait for an existing scheduler to answer
+CONNECT_TIMEOUT_S = 20
 
 
 def _error_text(exc: BaseException) -> str:
@@ -105,7 +107,7 @@ def connect(scheduler: str | None, workers: int | None):
     from distributed import Client, LocalCluster
     if scheduler is not None:
         try:
-            client = Client(scheduler, timeout="30s")
+            client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S}s")
         except (OSError, ValueError, TypeError) as exc:
             raise InputError(f"--scheduler: cannot connect to {scheduler}: {exc}") from None
         return client, None
@@ -147,6 +149,7 @@ def execute(plan: Plan, store: ResultsStore, *, scheduler: str | None = None,
     failed = 0
     n_workers = 0
     context = {"settle_cache": settle_cache}
+    inflight: dict = {}
     try:
         if pending:
             from distributed import as_completed
@@ -161,6 +164,7 @@ def execute(plan: Plan, store: ResultsStore, *, scheduler: str | None = None,
                 f = client.submit(run_task, plan.kind, _task_items(plan, missing), context,
                                   key=f"lmatt-sweep-{run_id}-{t.name}", pure=False)
                 futures[f.key] = (t, missing)
+                inflight[f.key] = f
                 ac.add(f)
 
             ac = as_completed([])
@@ -171,6 +175,7 @@ def execute(plan: Plan, store: ResultsStore, *, scheduler: str | None = None,
                 n_written = 0
                 for fut in ac:
                     t, missing = futures.pop(fut.key)
+                    inflight.pop(fut.key, None)
                     try:
                         outcome = fut.result()
                     except Exception as exc:     # noqa: BLE001 - KilledWorker, lost data...
@@ -189,6 +194,12 @@ def execute(plan: Plan, store: ResultsStore, *, scheduler: str | None = None,
                     if queue:
                         submit_next(ac)
     except BaseException:
+        # interrupted (Ctrl-C, a callback): what was written stays; drop the rest
+        if client is not None and pending:
+            try:
+                client.cancel(list(inflight.values()))
+            except Exception:           # noqa: BLE001 - cancelling is best effort
+                pass
         if own and client is not None:
             _close(client, cluster)
             client = None
