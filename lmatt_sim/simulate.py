@@ -13,6 +13,7 @@ terrain.  The same configuration and seed give bit-identical truth and telemetry
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -140,12 +141,15 @@ class SimulationTruth:
 @dataclass(frozen=True)
 class SimulationResult:
     """``telemetry`` (write it with :func:`~lmatt_sim.telemetry.write_telemetry`), its
-    ``truth``, and the ``config`` and ``seed`` that produced them."""
+    ``truth``, and the ``config`` and ``seed`` that produced them.  ``timings_s``: wall time
+    of ``settle`` (terrain, scene, touchdown, settling, post-landing settling) and
+    ``measurements`` (orbit, passes, IMU, LM vectors, ephemeris, telemetry)."""
 
     config: SimulationConfig
     seed: int
     truth: SimulationTruth
     telemetry: Telemetry
+    timings_s: dict[str, float] = field(default_factory=dict)
 
 
 def _site(cfg: SimulationConfig) -> LandingSite:
@@ -165,6 +169,7 @@ def simulate(config: SimulationConfig, seed: int, *, progress: bool = False) -> 
     streams = dict(zip(STREAMS, (np.random.default_rng(s)
                                  for s in np.random.SeedSequence(seed).spawn(len(STREAMS)))))
     cfg = config
+    t_start = time.perf_counter()
     # stages: terrain, settling, (post-landing settling), one per pass, telemetry
     n_stages = 3 + (cfg.post_landing_settling is not None) + len(cfg.passes)
     with Progress(n_stages, "simulation", enabled=progress) as prog:
@@ -184,6 +189,7 @@ def simulate(config: SimulationConfig, seed: int, *, progress: bool = False) -> 
             move_time = cfg.post_landing_settling.time_s
             prog.update(note="post-landing settling")
 
+        t_settled = time.perf_counter()
         lm_true = landed.lm_position
         orbit = CsmOrbit.circular_pass(
             lm_true.latitude_rad, lm_true.longitude_rad, cfg.orbit.altitude_m, lm_true.radius_m,
@@ -250,4 +256,5 @@ def simulate(config: SimulationConfig, seed: int, *, progress: bool = False) -> 
         prog.update(note="telemetry")
     truth = SimulationTruth(seed, site, terrain, landed, post, move_time, lm_true, orbit,
                             ground_orbit, tuple(passes), tuple(gravity), estimates)
-    return SimulationResult(cfg, seed, truth, telemetry)
+    timings = {"settle": t_settled - t_start, "measurements": time.perf_counter() - t_settled}
+    return SimulationResult(cfg, seed, truth, telemetry, timings)
