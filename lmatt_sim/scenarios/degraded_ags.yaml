@@ -1,0 +1,25 @@
+# The same pass with a good and a degraded LM position vector.
+format: lmatt-scenario/1
+description: >-
+  One radar pass processed twice: with the landing-site-determination vector (LSD, good to
+  about 10 m) and with the abort guidance system's vector (AGS, about 2 km off). The line
+  of sight computed from a wrong LM position is tilted by roughly position error over range,
+  which the covariance does not model: the AGS estimate lands many sigma from the truth and
+  its residuals show a systematic swing.
+seed: 1971
+
+site: {latitude_deg: 0.674, longitude_deg: 23.473, radius_m: 1735500.0}
+lander: {heading_deg: 273.0}
+orbit: {altitude_m: 111120.0, track_azimuth_deg: -88.0, cross_track_m: 9000.0, t_closest_s: 1000.0}
+passes:
+  - {id: RR1}
+radar: {k1_mrad: 1.0, k2_s: 0.05, k3_mrad: 1.0, k4_s: 0.05}
+lm_vectors:
+  LSD: {east_m: 8.0, north_m: -6.0}
+  AGS: {east_m: 1500.0, north_m: 1300.0, up_m: -200.0}
+gravity_vectors:
+  - {id: G1, t_s: 300.0}
+
+estimates:
+  - {label: LSD, batches: [RR1], lm_vector: LSD}
+  - {label: AGS, batches: [RR1], lm_vector: AGS}
