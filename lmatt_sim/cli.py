@@ -2,7 +2,9 @@
 65-EG-11 covariance study) and ``montecarlo`` (its nonlinear Monte Carlo validation).
 
 Exit codes: 0 success; 2 invalid input (one line per problem on stderr, naming the file
-and key path); 3 the data cannot give an attitude.  Bad input never shows a traceback.
+and key path); 3 the data cannot give an attitude (for ``run``: an estimate did not end
+with the status its scenario expects); 4 the simulation failed (the LM did not settle, a
+MuJoCo warning, a pass without trackable frames).  Bad input never shows a traceback.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from .errors import InputError
 
 __all__ = ["main", "build_parser"]
 
-EXIT_OK, EXIT_INPUT, EXIT_NO_ATTITUDE = 0, 2, 3
+EXIT_OK, EXIT_INPUT, EXIT_NO_ATTITUDE, EXIT_SIMULATION = 0, 2, 3, 4
 
 
 class _Parser(argparse.ArgumentParser):
@@ -40,6 +42,16 @@ def _positive(kind):
     return conv
 
 
+def _seed(text: str) -> int:
+    try:
+        x = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}") from None
+    if x < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+    return x
+
+
 def _non_negative(text: str) -> float:
     try:
         x = float(text)
@@ -57,6 +69,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"lmatt {version()}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
+
+    r = sub.add_parser("run", help="simulate a scenario end to end: settle the LM, generate the radar "
+                       "passes, estimate the attitude, write results, figures and a recording",
+                       description="Run a scenario: the LM settles on the generated terrain in MuJoCo, "
+                       "the CSM passes overhead, the rendezvous-radar and gravity telemetry is generated "
+                       "and the attitude estimated; writes telemetry.json, result.json, figures and "
+                       "recording.rrd into the output directory.")
+    r.add_argument("scenario", nargs="?", metavar="SCENARIO",
+                   help="scenario file (lmatt-scenario/1) or built-in name (default: nominal)")
+    r.add_argument("--out", metavar="DIR", help="output directory (default: out/<scenario name>)")
+    r.add_argument("--seed", type=_seed, metavar="N", help="seed (default: the scenario's)")
+    r.add_argument("--no-rerun", action="store_true", help="do not write recording.rrd")
+    r.add_argument("--no-figures", action="store_true", help="do not draw the report figures")
+    r.add_argument("--quiet", action="store_true", help="no progress and no summary")
+    r.set_defaults(func=_cmd_run)
 
     e = sub.add_parser("estimate", help="estimate the LM attitude from an lmatt-rr-telemetry/1 file",
                        description="Estimate the LM attitude from rendezvous-radar shaft and trunnion "
@@ -136,6 +163,34 @@ def _seed(text: str) -> int:
     if x < 0:
         raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
     return x
+
+
+def _cmd_run(args) -> int:
+    from pathlib import Path
+
+    from .errors import SimulationError
+    from .run_report import format_run_summary
+    from .runner import run_scenario
+    from .scenario import load_scenario, resolve_scenario
+
+    path = resolve_scenario(args.scenario)
+    scenario = load_scenario(args.scenario)
+    name = path.stem
+    out = Path(args.out) if args.out else Path("out") / name
+    try:
+        run = run_scenario(scenario, args.seed, name=name, source=str(path), out_dir=out,
+                           record=not args.no_rerun, figures=not args.no_figures,
+                           progress=not args.quiet)
+    except SimulationError as exc:
+        print(f"lmatt run: {path}: the simulation failed: {exc}", file=sys.stderr)
+        return EXIT_SIMULATION
+    if not args.quiet:
+        print(format_run_summary(run))
+    for e in run.estimates:
+        if not e.as_expected:
+            print(f"lmatt run: estimate {e.name}: {e.result.status.value} (expected "
+                  f"{e.config.expect}): {e.result.message}", file=sys.stderr)
+    return EXIT_OK if run.ok else EXIT_NO_ATTITUDE
 
 
 def _cmd_estimate(args) -> int:

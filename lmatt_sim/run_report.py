@@ -1,0 +1,65 @@
+"""The terminal summary of a run: truth, estimate, error, 3σ and pass/fail per axis."""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from pathlib import Path
+
+__all__ = ["format_run_summary"]
+
+_AXES = ("alpha1 (about local vertical)", "alpha2 (about displaced east)",
+         "alpha3 (about displaced north)")
+
+
+def _estimate_block(e) -> list[str]:
+    r, cfg = e.result, e.config
+    head = (f"  estimate {e.name} (mode {cfg.mode}, batch{'es' if len(cfg.batches) > 1 else ''} "
+            f"{', '.join(cfg.batches)}, LM vector {cfg.lm_vector}): {r.status.value}")
+    if not r.converged:
+        verdict = "as expected" if e.as_expected else f"EXPECTED {cfg.expect}"
+        return [f"{head} ({verdict})", f"    {r.message}"]
+    lines = [f"{head} in {r.iterations} iterations, {r.frames_used} frames used, "
+             f"{r.frames_rejected} rejected, {r.frames_invalid} invalid"
+             + ("" if e.as_expected else f" (EXPECTED {cfg.expect})")]
+    lines.append(f"    {'':30s}{'truth [deg]':>13s}{'estimate [deg]':>16s}{'error [deg]':>13s}"
+                 f"{'3 sigma [deg]':>15s}  |error| <= 3 sigma")
+    for k, axis in enumerate(_AXES):
+        err, s3 = e.error_rad[k], 3.0 * r.sigma_rad[k]
+        verdict = "pass" if abs(err) <= s3 + 1e-15 else "FAIL"
+        lines.append(f"    {axis:30s}{math.degrees(e.truth_alpha_rad[k]):13.4f}"
+                     f"{math.degrees(r.alpha_rad[k]):16.4f}{math.degrees(err):13.4f}"
+                     f"{math.degrees(s3):15.4f}  {verdict}")
+    lines.append(f"    total attitude error {math.degrees(e.total_error_rad):.4f} deg; NEES "
+                 f"{e.nees:.2f} over {e.nees_dof} axes; residual RMS {r.residual_rms_sigma[0]:.2f} "
+                 f"(shaft), {r.residual_rms_sigma[1]:.2f} (trunnion) sigma")
+    return lines
+
+
+def format_run_summary(run) -> str:
+    """A few lines for people; the numbers are those of ``result.json``."""
+    truth = run.simulation.truth
+    landed = truth.landed
+    lines = [f"lmatt run {run.name}, seed {run.seed}"]
+    lines += textwrap.wrap(run.scenario.description, 92, initial_indent="  ", subsequent_indent="  ")
+    passes = ", ".join(f"{p.id} {p.radar.frames.raw.t_tag_s.size} frames" for p in truth.passes)
+    lines.append(f"  settled after {landed.settle_time_s:.2f} s (simulated) at "
+                 f"{math.degrees(landed.tilt_rad):.2f} deg tilt, strut strokes "
+                 f"{' '.join(f'{x:.3f}' for x in landed.strut_stroke_m)} m; passes: {passes}")
+    if truth.post_landing is not None:
+        lines.append(f"  post-landing settling at t = {truth.move_time_s:g} s changed the attitude "
+                     f"by {math.degrees(truth.post_landing.attitude_change_rad):.3f} deg")
+    for e in run.estimates:
+        lines += _estimate_block(e)
+    if run.files:
+        out = Path(next(iter(run.files.values()))).parent
+        names = sorted(run.files)
+        figs = [n for n in names if n.startswith("figures/")]
+        others = [n for n in names if not n.startswith("figures/")]
+        lines.append(f"  outputs in {out}: {', '.join(others)}"
+                     + (f", {len(figs)} figures in figures/" if figs else ""))
+        if "recording.rrd" in run.files:
+            lines.append(f"  review the recording with: rerun {run.files['recording.rrd']}")
+    timings = ", ".join(f"{k} {v:.2f} s" for k, v in run.timings_s.items())
+    lines.append(f"  wall time: {timings}")
+    return "\n".join(lines)

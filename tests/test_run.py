@@ -1,0 +1,248 @@
+"""Scenarios and `lmatt run`: every shipped scenario end to end, bad files, outputs."""
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from lmatt_sim import rrd
+from lmatt_sim.cli import main
+from lmatt_sim.errors import InputError, SimulationError
+from lmatt_sim.runner import run_scenario
+from lmatt_sim.scenario import BUILTIN_SCENARIOS, SCENARIO_DIR, load_scenario, parse_scenario
+
+EXPECTED_SCENARIOS = {"nominal", "gravity_mode", "crater_rim", "two_passes_settling",
+                      "degraded_ags", "boulder_field"}
+
+
+def run_cli(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.fixture(scope="module")
+def nominal_run(tmp_path_factory):
+    """The default scenario with every output (figures and the recording)."""
+    out = tmp_path_factory.mktemp("nominal")
+    scenario = load_scenario("nominal")
+    return run_scenario(scenario, name="nominal", out_dir=out), out
+
+
+def test_shipped_scenarios_are_the_documented_ones():
+    assert set(BUILTIN_SCENARIOS) == EXPECTED_SCENARIOS
+    for name, path in BUILTIN_SCENARIOS.items():
+        s = load_scenario(name)
+        assert len(s.description) > 80, f"{name}: say what it demonstrates"
+        assert path.parent == SCENARIO_DIR
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED_SCENARIOS))
+def test_every_scenario_runs_end_to_end(name):
+    scenario = load_scenario(name)
+    run = run_scenario(scenario, name=name)
+    assert run.ok, [(e.name, e.result.status, e.result.message) for e in run.estimates]
+    for e in run.estimates:
+        if e.config.expect == "converged" and not (name == "degraded_ags" and e.name == "AGS"):
+            # a consistent estimate: each axis within 4 sigma of the truth
+            assert np.all(np.abs(e.error_rad) < 4 * e.result.sigma_rad), (name, e.name)
+    if name == "crater_rim":
+        assert math.degrees(run.simulation.truth.landed.tilt_rad) >= 10.0
+    if name == "two_passes_settling":
+        both = next(e for e in run.estimates if len(e.config.batches) == 2)
+        assert both.result.status.value == "lm_moved"
+        assert both.result.gravity_check.max_angle_rad > math.radians(0.1)
+        assert "moved" in both.result.message
+        singles = [e for e in run.estimates if len(e.config.batches) == 1]
+        assert len(singles) == 2 and all(e.result.converged for e in singles)
+        # the two passes saw different attitudes: each estimate is judged against its own
+        a1, a2 = (e.truth_alpha_rad for e in singles)
+        assert math.degrees(np.linalg.norm(a1 - a2)) > 0.1
+    if name == "degraded_ags":
+        ags = next(e for e in run.estimates if e.name == "AGS")
+        lsd = next(e for e in run.estimates if e.name == "LSD")
+        assert not ags.within_3sigma and lsd.within_3sigma
+        assert ags.total_error_rad > 10 * lsd.total_error_rad
+    if name == "gravity_mode":
+        m2 = next(e for e in run.estimates if e.config.mode == "II")
+        assert m2.result.sigma_rad[1] > 0  # gravity uncertainty carried into the covariance
+
+
+def test_outputs_of_a_run(nominal_run):
+    run, out = nominal_run
+    names = {p.name for p in out.rglob("*") if p.is_file()}
+    assert {"telemetry.json", "result.json", "recording.rrd", "timings.json"} <= names
+    assert {"residuals.png", "angles.png", "sky.png", "truth_vs_estimate.png"} <= names
+    assert not [p for p in out.iterdir() if p.name.startswith(".lmatt-run-")]  # no staging left
+    doc = json.loads((out / "result.json").read_text())
+    assert doc["format"] == "lmatt-run-result/1" and doc["seed"] == 1969
+    assert doc["versions"]["lmatt"] and doc["versions"]["mujoco"]
+    e = doc["estimates"][0]
+    for key in ["truth_alpha_deg", "alpha_deg", "sigma_deg", "error_deg", "total_error_deg",
+                "nees", "status", "within_3sigma"]:
+        assert key in e
+    np.testing.assert_allclose(np.array(e["alpha_deg"]) - np.array(e["truth_alpha_deg"]),
+                               e["error_deg"], atol=1e-9)
+    # the telemetry file written is the one the estimate used: lmatt estimate agrees
+    again = out.parent / "again.json"
+    subprocess.run([sys.executable, "-m", "lmatt_sim.cli", "estimate", str(out / "telemetry.json"),
+                    "--batches", "RR1", "--lm-vector", "LSD", "--json", str(again), "--quiet"],
+                   capture_output=True, text=True, check=True)
+    res = json.loads(again.read_text())
+    np.testing.assert_allclose(res["alpha_deg"], e["alpha_deg"], atol=1e-12)
+
+
+def test_recording_holds_the_result_json_values(nominal_run):
+    run, out = nominal_run
+    doc = json.loads((out / "result.json").read_text())
+    rec = out / "recording.rrd"
+    np.testing.assert_allclose(rrd.static_scalars(rec, "truth/alpha_deg"),
+                               doc["truth"]["alpha_deg"], atol=1e-12)
+    e = doc["estimates"][0]
+    base = f"estimates/{e['name']}"
+    np.testing.assert_allclose(rrd.static_scalars(rec, f"{base}/alpha_deg"), e["alpha_deg"], atol=1e-12)
+    np.testing.assert_allclose(rrd.static_scalars(rec, f"{base}/sigma_deg"), e["sigma_deg"], atol=1e-12)
+    np.testing.assert_allclose(rrd.static_scalars(rec, f"{base}/error_deg"), e["error_deg"], atol=1e-12)
+    paths = rrd.entity_paths(rec)
+    for entity in ["/world/terrain", "/world/lm", "/world/lm/truth_axes", f"/world/lm/estimate/{e['name']}/axes",
+                   "/world/footpads", "/world/contacts", "/world/rr_los", "/sky/csm",
+                   f"/{base}/shaft/residual_mrad", f"/{base}/trunnion/observed_deg",
+                   f"/{base}/iterations/alpha1_deg"]:
+        assert entity in paths
+    # the residual series are the processor's, frame by frame, on mission time
+    t, r = rrd.scalar_series(rec, f"{base}/shaft/residual_mrad")
+    ev = run.estimates[0].result.solution.evaluation
+    obs = run.estimates[0].result.observations
+    np.testing.assert_allclose(t, obs.t_s, atol=1e-6)
+    np.testing.assert_allclose(r, 1e3 * ev.r_shaft, atol=1e-12)
+
+
+def test_fixed_seed_gives_identical_result_json(tmp_path):
+    docs = []
+    for k in range(2):
+        run_scenario(load_scenario("crater_rim"), name="crater_rim", out_dir=tmp_path / str(k),
+                     record=False, figures=False)
+        docs.append((tmp_path / str(k) / "result.json").read_bytes())
+    assert docs[0] == docs[1]
+    other = run_scenario(load_scenario("crater_rim"), seed=5, name="crater_rim")
+    assert other.to_json() != json.loads(docs[0])
+
+
+def test_cli_run_default_is_nominal_and_summary(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run_cli(["run", "--no-rerun", "--no-figures"], capsys)
+    assert code == 0, err
+    assert "lmatt run nominal, seed 1969" in out
+    assert "|error| <= 3 sigma" in out and "pass" in out
+    assert (tmp_path / "out" / "nominal" / "result.json").is_file()
+    assert "simulation:" in err and "estimation:" in err  # progress on stderr
+    code, out, err = run_cli(["run", "nominal", "--quiet", "--no-rerun", "--no-figures",
+                              "--seed", "3", "--out", str(tmp_path / "q")], capsys)
+    assert code == 0 and out == "" and err == ""
+    assert json.loads((tmp_path / "q" / "result.json").read_text())["seed"] == 3
+
+
+def _bad(tmp_path, mutate, text=None):
+    doc = yaml.safe_load((SCENARIO_DIR / "nominal.yaml").read_text())
+    if mutate is not None:
+        mutate(doc)
+    p = tmp_path / "bad.yaml"
+    p.write_text(text if text is not None else yaml.safe_dump(doc))
+    return p
+
+
+@pytest.mark.parametrize("what, mutate, key", [
+    ("unknown key", lambda d: d["radar"].__setitem__("frame_rate", 2.0), "radar.frame_rate"),
+    ("NaN", lambda d: d["site"].__setitem__("latitude_deg", float("nan")), "site.latitude_deg"),
+    ("negative sigma", lambda d: d["radar"].__setitem__("k1_mrad", -1.0), "radar.k1_mrad"),
+    ("wrong unit suffix", lambda d: d["lander"].__setitem__("heading_rad", 1.0), "lander.heading_rad"),
+    ("number as string", lambda d: d["orbit"].__setitem__("altitude_m", "111120"), "orbit.altitude_m"),
+    ("missing required field", lambda d: d.pop("site"), "site"),
+    ("latitude out of range", lambda d: d["site"].__setitem__("latitude_deg", 95.0), "site.latitude_deg"),
+    ("empty pass list", lambda d: d.__setitem__("passes", []), "passes"),
+    ("mode II without gravity readings",
+     lambda d: (d.__setitem__("gravity_vectors", []),
+                d["estimates"][0].update(mode="II", gravity="G1")), "estimates[0].gravity"),
+    ("mode II naming no gravity vector", lambda d: d["estimates"][0].update(mode="II"),
+     "estimates[0].gravity"),
+    ("estimate of an unknown pass", lambda d: d["estimates"][0].__setitem__("batches", ["RR9"]),
+     "estimates[0].batches[0]"),
+    ("unknown LM vector", lambda d: d["estimates"][0].__setitem__("lm_vector", "AGS"),
+     "estimates[0].lm_vector"),
+    ("wrong format", lambda d: d.__setitem__("format", "lmatt-scenario/9"), "format"),
+    ("no estimates", lambda d: d.__setitem__("estimates", []), "estimates"),
+    ("infinite", lambda d: d["radar"].__setitem__("k2_s", float("inf")), "radar.k2_s"),
+    ("unknown outcome", lambda d: d["estimates"][0].__setitem__("expect", "fine"), "estimates[0].expect"),
+])
+def test_bad_scenario_exits_2_naming_the_key(tmp_path, capsys, what, mutate, key):
+    p = _bad(tmp_path, mutate)
+    out_dir = tmp_path / "out"
+    code, out, err = run_cli(["run", str(p), "--out", str(out_dir)], capsys)
+    assert code == 2, (what, err)
+    assert f"{p}: {key}" in err, (what, err)
+    assert "Traceback" not in err
+    assert not out_dir.exists()
+
+
+@pytest.mark.parametrize("text, words", [
+    ("site: {latitude_deg: 0.6\n  bad", "invalid YAML"),
+    ("site: {a: 1}\nsite: {b: 2}\n", "duplicate key"),
+    ("- just\n- a list\n", "expected a mapping"),
+])
+def test_unreadable_yaml_exits_2(tmp_path, capsys, text, words):
+    p = _bad(tmp_path, None, text=text)
+    code, out, err = run_cli(["run", str(p)], capsys)
+    assert code == 2 and words in err and "Traceback" not in err
+
+
+def test_missing_scenario_file(tmp_path, capsys):
+    code, out, err = run_cli(["run", str(tmp_path / "nope.yaml")], capsys)
+    assert code == 2 and "cannot read" in err
+    code, out, err = run_cli(["run", "nominl"], capsys)
+    assert code == 2 and "built-in" in err and "nominal" in err
+
+
+def test_failed_run_leaves_no_output(tmp_path, capsys):
+    """A simulation that fails (the LM cannot settle in the time allowed) writes nothing."""
+    p = _bad(tmp_path, lambda d: d.__setitem__("settling", {"max_time_s": 0.2}))
+    out_dir = tmp_path / "out"
+    code, out, err = run_cli(["run", str(p), "--out", str(out_dir)], capsys)
+    assert code == 4, err
+    assert "did not settle" in err or "settle" in err
+    assert "Traceback" not in err
+    assert not out_dir.exists() or not any(out_dir.iterdir())
+
+
+def test_failure_while_reporting_leaves_no_partial_output(tmp_path, monkeypatch):
+    out_dir = tmp_path / "out"
+
+    def broken(run, path):
+        Path(path).write_bytes(b"partial")
+        raise OSError("disk full")
+
+    monkeypatch.setattr("lmatt_sim.recording.write_recording", broken)
+    with pytest.raises(OSError):
+        run_scenario(load_scenario("nominal"), name="nominal", out_dir=out_dir, figures=False)
+    assert list(out_dir.iterdir()) == []
+
+
+def test_parse_scenario_reports_every_cross_reference(tmp_path):
+    doc = yaml.safe_load((SCENARIO_DIR / "nominal.yaml").read_text())
+    doc["estimates"] = [{"batches": ["RR7"], "lm_vector": "PGNS"}]
+    with pytest.raises(InputError) as exc:
+        parse_scenario(doc, "s.yaml")
+    text = "\n".join(exc.value.problems)
+    assert "s.yaml: estimates[0].batches[0]: no pass 'RR7'" in text
+    assert "s.yaml: estimates[0].lm_vector: no LM vector 'PGNS'" in text
+
+
+def test_simulation_error_is_raised_not_returned():
+    doc = yaml.safe_load((SCENARIO_DIR / "nominal.yaml").read_text())
+    doc["settling"] = {"max_time_s": 0.2}
+    with pytest.raises(SimulationError):
+        run_scenario(parse_scenario(doc, "x.yaml"), name="x")
