@@ -38,7 +38,7 @@ def _warnings(d):
 def test_every_scene_compiles_and_steps_without_warnings(path):
     m = mujoco.MjModel.from_xml_path(str(path))
     d = mujoco.MjData(m)
-    d.qpos[m.joint("root").qposadr[0] + 2] = 0.3          # above the placeholder ground
+    d.qpos[m.joint("root").qposadr[0] + 2] = 0.3          # above the flat default heightfield
     mujoco.mj_step(m, d, nstep=1000)                       # 2 s: falls, lands on scene.xml
     assert _warnings(d) == {}
     assert np.all(np.isfinite(d.qpos))
