@@ -72,41 +72,10 @@ def propagate(r0_m: ArrayLike, v0_m_s: ArrayLike, dt_s: ArrayLike,
     """
     r0 = np.asarray(r0_m, dtype=float)
     v0 = np.asarray(v0_m_s, dtype=float)
-    dt = np.atleast_1d(np.asarray(dt_s, dtype=float))
-    sqmu = np.sqrt(mu_m3_s2)
-    r0n = np.linalg.norm(r0)
-    rv = float(r0 @ v0)
-    # α = 1/a = 2/r0 − v0²/μ
-    alpha = 2.0 / r0n - float(v0 @ v0) / mu_m3_s2
-    if alpha <= 0:
-        raise ValueError("propagate: only elliptic orbits are supported (energy >= 0)")
-    period = 2.0 * np.pi / (sqmu * alpha**1.5)
-    # Reduce to less than one period: the state repeats exactly.
-    t = dt - period * np.round(dt / period)
-    chi = sqmu * t * alpha
-    for _ in range(60):
-        psi = chi * chi * alpha
-        c2, c3 = _stumpff(psi)
-        # r = χ² c2 + (r0·v0)/√μ χ (1 − ψ c3) + r0 (1 − ψ c2)
-        r = chi * chi * c2 + rv / sqmu * chi * (1.0 - psi * c3) + r0n * (1.0 - psi * c2)
-        # Kepler's equation in χ: √μ t = χ³ c3 + (r0·v0)/√μ χ² c2 + r0 χ (1 − ψ c3)
-        f = chi**3 * c3 + rv / sqmu * chi * chi * c2 + r0n * chi * (1.0 - psi * c3) - sqmu * t
-        step = f / r
-        chi = chi - step
-        if np.all(np.abs(step) <= 1e-13 * np.maximum(1.0, np.abs(chi))):
-            break
-    else:  # pragma: no cover - Newton on an elliptic Kepler equation always converges
-        raise RuntimeError("propagate: universal Kepler equation did not converge")
-    psi = chi * chi * alpha
-    c2, c3 = _stumpff(psi)
-    r = chi * chi * c2 + rv / sqmu * chi * (1.0 - psi * c3) + r0n * (1.0 - psi * c2)
-    # Lagrange coefficients f, g, ḟ, ġ
-    f = 1.0 - chi * chi / r0n * c2
-    g = t - chi**3 / sqmu * c3
-    fdot = sqmu / (r * r0n) * chi * (psi * c3 - 1.0)
-    gdot = 1.0 - chi * chi / r * c2
-    rr = f[:, None] * r0 + g[:, None] * v0
-    vv = fdot[:, None] * r0 + gdot[:, None] * v0
+    dt = np.atleast_1d(np.asarray(dt_s, dtype=float)).ravel()
+    n = dt.size
+    rr, vv = propagate_states(np.broadcast_to(r0, (n, 3)), np.broadcast_to(v0, (n, 3)), dt,
+                              mu_m3_s2)
     shape = np.shape(dt_s) + (3,)
     return rr.reshape(shape), vv.reshape(shape)
 
