@@ -157,8 +157,13 @@ def _site(cfg: SimulationConfig) -> LandingSite:
     return LandingSite(math.radians(s.latitude_deg), math.radians(s.longitude_deg), s.radius_m)
 
 
-def simulate(config: SimulationConfig, seed: int, *, progress: bool = False) -> SimulationResult:
+def simulate(config: SimulationConfig, seed: int, *, progress: bool = False,
+             settle_cache=None) -> SimulationResult:
     """Run the whole simulation (see the module docstring).
+
+    ``settle_cache``: a :class:`~lmatt_sim.settle_cache.SettleCache` (or its directory) to
+    take the settled LM from when the same terrain, release, contact, settling and site were
+    settled before, and to store it in otherwise; the results are the same either way.
 
     Raises :class:`~lmatt_sim.errors.SimulationError` (or a subclass: the LM did not
     settle, a MuJoCo warning, a pass without trackable frames) with a one-line message.
@@ -176,15 +181,30 @@ def simulate(config: SimulationConfig, seed: int, *, progress: bool = False) -> 
         site = _site(cfg)
         terrain = generate_terrain(cfg.terrain.to_spec(), streams["terrain"])
         prog.update(note="terrain")
-        scene = build_scene(terrain, gravity_m_s2=site.gravity_m_s2, contact=cfg.contact.to_spec())
-        lander = Lander(scene, site)
-        lander.release(cfg.lander.to_spec())
         criteria = cfg.settling.to_spec()
-        landed = lander.settle(criteria, what="touchdown and settling")
-        prog.update(note=f"settled in {landed.settle_time_s:.2f} s")
+        lander = None
+
+        def settle() -> LandedState:
+            nonlocal lander
+            scene = build_scene(terrain, gravity_m_s2=site.gravity_m_s2,
+                                contact=cfg.contact.to_spec())
+            lander = Lander(scene, site)
+            lander.release(cfg.lander.to_spec())
+            return lander.settle(criteria, what="touchdown and settling")
+
+        if settle_cache is None:
+            landed, cached = settle(), False
+        else:
+            from .settle_cache import SettleCache, settle_key
+            cache = settle_cache if isinstance(settle_cache, SettleCache) else SettleCache(settle_cache)
+            landed, cached = cache.settled(settle_key(cfg, seed), settle)
+        prog.update(note=f"settled in {landed.settle_time_s:.2f} s" + (" (cached)" if cached else ""))
 
         post, move_time = None, None
         if cfg.post_landing_settling is not None:
+            if lander is None:          # a cached settle: the soil yields in a fresh scene
+                lander = Lander(build_scene(terrain, gravity_m_s2=site.gravity_m_s2,
+                                            contact=cfg.contact.to_spec()), site)
             post = yield_soil(lander, landed, cfg.post_landing_settling.to_spec(), criteria)
             move_time = cfg.post_landing_settling.time_s
             prog.update(note="post-landing settling")
