@@ -238,3 +238,50 @@ def test_the_kinds_declare_their_columns():
         k = get_kind(name)
         assert set(k.metrics) <= set(k.columns)
         assert set(k.columns.values()) <= {"int64", "float64", "string", "bool"}
+
+
+# -- the attitude scenario kind ----------------------------------------------------------------
+def test_scenario_columns_are_the_runner_rows():
+    from lmatt_sim.runner import run_scenario
+    from lmatt_sim.scenario import load_scenario
+    from lmatt_sim.sweep.kinds.scenario import SCENARIO_COLUMNS
+    rows = run_scenario(load_scenario("nominal"), 3, record=False, figures=False).rows()
+    keys = set(rows[0]) - {"scenario", "seed"}
+    assert keys == set(SCENARIO_COLUMNS) - {"settle_cache_hit"}
+
+
+def test_a_scenario_sweep_case_is_lmatt_run_with_its_seed(tmp_path):
+    from lmatt_sim.runner import run_scenario
+    p = _sweep(tmp_path, HEAD + "base: {kind: scenario, file: nominal}\nrepetitions: 2\n"
+               "parameters: [{key: radar.k1_mrad, values: [2.0]}]\n")
+    plan = plan_sweep(load_sweep(p))
+    c = plan.cases[1]
+    scen = plan.objects[plan.case_object[1]]
+    assert scen.radar.k1_mrad == 2.0
+    out = run_task(plan.kind, [(plan.case_object[1], scen, [(1, c.seed)])],
+                   {"settle_cache": str(tmp_path / "cache")})
+    rows, err, _ = out[1]
+    assert err is None
+    alone = run_scenario(scen, c.seed, record=False, figures=False).rows()[0]
+    for k in ("total_error_deg", "nees", "alpha1_deg", "truth_alpha2_deg", "status"):
+        assert rows[0][k] == alone[k], k
+    assert rows[0]["settle_cache_hit"] is False
+
+
+def test_an_invalid_scenario_case_names_the_scenario_key(tmp_path):
+    p = _sweep(tmp_path, HEAD + "base: {kind: scenario, file: nominal}\n"
+               "parameters: [{key: radar.k1_mrad, values: [1.0, -2.0]},"
+               " {key: 'estimates[0].mode', values: [I]}]\n")
+    with pytest.raises(InputError) as ei:
+        plan_sweep(load_sweep(p))
+    assert ei.value.problems[0].startswith(
+        f"{p}: case 1 (radar.k1_mrad = -2, estimates[0].mode = 'I'): radar.k1_mrad: "
+        "input should be greater than or equal to 0")
+    p2 = _sweep(tmp_path, HEAD + "base: {kind: scenario, file: nominal}\n"
+                "parameters: [{key: 'passes[2].half_window_s', values: [100.0]}]\n", "b.yaml")
+    with pytest.raises(InputError, match=r"parameters\[0\].key: passes\[2\].half_window_s: passes "
+                                         r"has 1 item\(s\), no \[2\]"):
+        plan_sweep(load_sweep(p2))
+    p3 = _sweep(tmp_path, HEAD + "base: {kind: scenario, file: no_such_scenario}\n", "c.yaml")
+    with pytest.raises(InputError, match=r"base.file: 'no_such_scenario' is neither"):
+        plan_sweep(load_sweep(p3))

@@ -256,3 +256,36 @@ def test_an_unreachable_scheduler_is_one_line(tmp_path, capsys, monkeypatch):
     assert rc == 2 and "Traceback" not in err
     assert err.startswith(f"--scheduler: cannot connect to tcp://127.0.0.1:{port}")
     shutil.rmtree(tmp_path / "o", ignore_errors=True)
+
+
+def test_an_attitude_sweep_records_failed_settles_and_reuses_settles(tmp_path, local_client):
+    p = _write(tmp_path, "att.yaml", """\
+        format: lmatt-sweep/1
+        description: radar noise, and a settle time limit too short to settle
+        seed: 8
+        base: {kind: scenario, file: nominal}
+        repetitions: 2
+        seeds: common
+        parameters:
+          - {key: settling.max_time_s, values: [30.0, 0.4]}
+          - {key: radar.k1_mrad, values: [0.5, 1.0, 2.0]}
+        """)
+    plan = plan_sweep(load_sweep(p))
+    out = tmp_path / "out"
+    s = execute(plan, ResultsStore(out, plan), client=local_client, progress=False,
+                settle_cache=str(tmp_path / "cache"))
+    assert s.failed_cases == 6
+    t = _assert_each_case_once(out, 12)
+    rows = t.to_pylist()
+    for r in rows:
+        if r["param.settling.max_time_s"] == 0.4:
+            assert r["case_status"] == "failed"
+            assert r["case_error"].startswith("DidNotSettleError: the LM did not settle within 0.4 s")
+            assert r["total_error_deg"] is None
+        else:
+            assert r["case_status"] == "ok" and r["status"] == "converged"
+            assert r["total_error_deg"] > 0 and r["nees"] > 0
+    # common seeds: one settle per repetition and settle limit; the other noise levels reuse it
+    ok = [r for r in rows if r["case_status"] == "ok"]
+    assert sum(not r["settle_cache_hit"] for r in ok) <= 2
+    assert len(list((tmp_path / "cache").glob("*.pkl"))) == 4     # 2 settled, 2 failed
