@@ -285,3 +285,31 @@ def test_an_invalid_scenario_case_names_the_scenario_key(tmp_path):
     p3 = _sweep(tmp_path, HEAD + "base: {kind: scenario, file: no_such_scenario}\n", "c.yaml")
     with pytest.raises(InputError, match=r"base.file: 'no_such_scenario' is neither"):
         plan_sweep(load_sweep(p3))
+
+
+def test_the_shipped_sweep_files_validate():
+    from lmatt_sim.scenario import SCENARIO_DIR
+    files = sorted((SCENARIO_DIR / "sweeps").glob("*.yaml"))
+    assert {f.stem for f in files} >= {"quick", "realistic", "consistency_nominal",
+                                       "consistency_degraded_ags"}
+    for f in files:
+        plan = plan_sweep(load_sweep(f))
+        assert len(plan.cases) == plan.spec.n_cases > 0
+
+
+def test_consistency_statistics_detect_a_too_small_sigma():
+    from lmatt_sim.sweep.consistency import consistency_rows
+    rng = np.random.default_rng(0)
+    n = 2000
+    e = rng.standard_normal((n, 3))
+    rows = {"estimate": ["A"] * n + ["B"] * n, "case_status": ["ok"] * 2 * n,
+            "status": ["converged"] * 2 * n, "nees_dof": [3] * 2 * n}
+    sig_a, sig_b = np.ones(3), np.array([1.0, 0.5, 1.0])   # B reports half the real α2 scatter
+    rows["nees"] = list(np.sum(e**2, axis=1)) + list(np.sum((e / sig_b) ** 2, axis=1))
+    for k in range(3):
+        rows[f"error{k + 1}_deg"] = list(e[:, k]) * 2
+        rows[f"sigma{k + 1}_deg"] = [sig_a[k]] * n + [sig_b[k]] * n
+    a, b = consistency_rows(rows)
+    assert a["consistent"] and abs(a["nees_mean"] - 3) < 3 * a["nees_mean_sigma"]
+    assert not b["consistent"]
+    assert b["ratio2"] == pytest.approx(2.0, rel=0.05) and b["ratio1"] == pytest.approx(1.0, abs=0.05)

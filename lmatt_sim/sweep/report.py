@@ -153,6 +153,45 @@ def _num(x: float) -> str:
     return "–" if not math.isfinite(x) else f"{x:.4g}"
 
 
+def _consistency_section(rows, figs: Path, out: Path, written: list) -> list[str]:
+    from scipy import stats
+
+    from .consistency import consistency_rows
+    cons = consistency_rows(rows)
+    if not cons:
+        return []
+    md = ["## Consistency of the reported covariance", "",
+          "Per estimate: NEES against chi-square(d) (mean expected d ± sqrt(2d/N); 5 % expected "
+          "above the 95th percentile) and the sample-to-reported sigma ratio per axis "
+          "sqrt(mean((e/sigma)^2)), expected 1 within ±3/sqrt(2N).", ""]
+    body = []
+    for c in cons:
+        body.append([c["estimate"], str(c["n"]), str(c["nees_dof"]),
+                     f"{c['nees_mean']:.3f} ± {c['nees_mean_sigma']:.3f}",
+                     f"{100 * c['frac_above_95']:.1f} %", f"{c['ks_statistic']:.3f} (p {c['ks_pvalue']:.2g})",
+                     *[f"{c[f'ratio{k}']:.3f}" for k in (1, 2, 3)], f"±{c['ratio_band']:.3f}",
+                     "yes" if c["consistent"] else "**no**"])
+    md += [_table(["estimate", "N", "d", "NEES mean", "> 95th pct", "KS", "ratio α1", "ratio α2",
+                   "ratio α3", "band", "consistent"], body), ""]
+    fig, axes = plt.subplots(1, len(cons), figsize=(4.2 * len(cons), 3.2), squeeze=False)
+    for ax, c in zip(axes[0], cons):
+        q = np.array([v for v, e, cs, st in zip(rows["nees"], rows["estimate"], rows["case_status"],
+                                                 rows["status"])
+                      if e == c["estimate"] and cs == "ok" and st == "converged" and v is not None])
+        top = max(float(np.percentile(q, 99.5)), stats.chi2(c["nees_dof"]).ppf(0.995))
+        ax.hist(q, bins=40, range=(0, top), density=True, alpha=0.7, color="C0", label="NEES")
+        x = np.linspace(1e-3, top, 300)
+        ax.plot(x, stats.chi2(c["nees_dof"]).pdf(x), "k-", lw=1.2, label=f"chi2({c['nees_dof']})")
+        ax.set_title(f"{c['estimate']}: N = {c['n']}", fontsize=10)
+        ax.set_xlabel("NEES")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    p = _save(fig, figs / "nees_histogram.png")
+    written.append(p)
+    md += [f"![NEES]({p.relative_to(out).as_posix()})", ""]
+    return md
+
+
 def write_report(out_dir: str | Path) -> list[Path]:
     """Write ``report.md`` and ``figures/*.png`` for the sweep in ``out_dir``; return them."""
     out = Path(out_dir)
@@ -209,6 +248,8 @@ def write_report(out_dir: str | Path) -> list[Path]:
         p = _param_figure(rows, col, prm["kind"], metrics, figs / f"param_{safe}.png")
         written.append(p)
         md += [f"![{prm['key']}]({p.relative_to(out).as_posix()})", ""]
+    if man["kind"] == "scenario" and "nees" in rows:
+        md += _consistency_section(rows, figs, out, written)
     md += ["## Failures", ""]
     if not failed_cases:
         md += ["No case failed.", ""]
