@@ -163,16 +163,18 @@ def _consistency_section(rows, figs: Path, out: Path, written: list) -> list[str
     md = ["## Consistency of the reported covariance", "",
           "Per estimate: NEES against chi-square(d) (mean expected d ± sqrt(2d/N); 5 % expected "
           "above the 95th percentile) and the sample-to-reported sigma ratio per axis "
-          "sqrt(mean((e/sigma)^2)), expected 1 within ±3/sqrt(2N).", ""]
+          "sqrt(mean((e/sigma)^2)), expected 1 within ±3/sqrt(2N); the mean of e/sigma per "
+          "axis shows a bias (expected 0 ± 1/sqrt(N)).", ""]
     body = []
     for c in cons:
         body.append([c["estimate"], str(c["n"]), str(c["nees_dof"]),
                      f"{c['nees_mean']:.3f} ± {c['nees_mean_sigma']:.3f}",
                      f"{100 * c['frac_above_95']:.1f} %", f"{c['ks_statistic']:.3f} (p {c['ks_pvalue']:.2g})",
                      *[f"{c[f'ratio{k}']:.3f}" for k in (1, 2, 3)], f"±{c['ratio_band']:.3f}",
+                     " / ".join(f"{c[f'mean_error{k}_sigma']:+.2f}" for k in (1, 2, 3)),
                      "yes" if c["consistent"] else "**no**"])
     md += [_table(["estimate", "N", "d", "NEES mean", "> 95th pct", "KS", "ratio α1", "ratio α2",
-                   "ratio α3", "band", "consistent"], body), ""]
+                   "ratio α3", "band", "mean e/σ α1/α2/α3", "consistent"], body), ""]
     fig, axes = plt.subplots(1, len(cons), figsize=(4.2 * len(cons), 3.2), squeeze=False)
     for ax, c in zip(axes[0], cons):
         q = np.array([v for v, e, cs, st in zip(rows["nees"], rows["estimate"], rows["case_status"],
