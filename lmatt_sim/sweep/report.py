@@ -1,8 +1,8 @@
 """The summary report of a sweep: ``report.md`` and PNG figures in ``figures/``.
 
 For each swept parameter, the statistics of the kind's metrics (``Kind.metrics``) against
-the parameter's values: count, mean, RMS, 5th/50th/95th percentiles per grid value, or per
-quantile bin of a random parameter; a figure per parameter with one panel per metric
+the parameter's values per grid value, or per quantile bin of a random parameter (mean and
+95th percentile; mean and RMS for a signed metric such as an error component); a figure per parameter with one panel per metric
 (every case as a dot, the median and the 5–95 % band).  A sweep with no parameters gets the
 overall statistics and a histogram per metric.  Then the failures: how many of each error,
 and a table of the failed cases with their values and messages.
@@ -238,12 +238,16 @@ def write_report(out_dir: str | Path) -> list[Path]:
         stats = parameter_statistics(rows, col, prm["kind"], metrics)
         header = ["value" if prm["kind"] == "grid" else "bin", "rows", "failed"]
         body = []
+        # a signed metric (an error component) is summarised by mean and RMS, others by
+        # mean and 95th percentile
+        second = {m: "rms" if any(v is not None and v < 0 for v in rows[m]) else "p95"
+                  for m in metrics}
         for m in metrics:
-            header += [f"{m} mean", f"{m} p95"]
+            header += [f"{m} mean", f"{m} {'RMS' if second[m] == 'rms' else 'p95'}"]
         for e in stats:
             r = [e["value"], str(e["cases"]), str(e["failed"])]
             for m in metrics:
-                r += [_num(e[m]["mean"]), _num(e[m]["p95"])]
+                r += [_num(e[m]["mean"]), _num(e[m][second[m]])]
             body.append(r)
         md += [_table(header, body), ""]
         safe = "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in prm["key"])
