@@ -104,6 +104,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--gravity-sigma-mrad", type=_non_negative, default=0.0, metavar="X",
                    help="mode II: direction uncertainty of the gravity vector, carried into the "
                    "covariance (default 0: treated as exact)")
+    e.add_argument("--lm-sigma-m", type=_non_negative, default=0.0, metavar="X",
+                   help="1 sigma error (m, each axis) of the LM vector, carried into the "
+                   "covariance as a consider parameter (default 0: the note's covariance)")
     e.add_argument("--gravity-tolerance-deg", type=_positive(float), default=0.05, metavar="X",
                    help="two batches: largest allowed angle between gravity vectors (default 0.05)")
     e.add_argument("--edit-sigma", type=_positive(float), default=4.0, metavar="K",
@@ -219,7 +222,7 @@ def _cmd_estimate(args) -> int:
     options = ProcessorOptions(max_iterations=args.max_iterations, edit_sigma=args.edit_sigma,
                                gravity_tolerance_rad=math.radians(args.gravity_tolerance_deg))
     req = EstimateRequest(batches, args.lm_vector, args.mode, args.gravity,
-                          args.gravity_sigma_mrad * 1e-3, options)
+                          args.gravity_sigma_mrad * 1e-3, options, args.lm_sigma_m)
     tel = load_telemetry(args.file)
     res = run_estimate(tel, req)
     if not args.quiet:

@@ -43,6 +43,7 @@ class EstimateRequest:
     gravity: str | None = None
     gravity_sigma_rad: float = 0.0
     options: ProcessorOptions = ProcessorOptions()
+    lm_position_sigma_m: float = 0.0
 
 
 def _names(keys) -> str:
@@ -94,7 +95,8 @@ def run_estimate(tel: Telemetry, req: EstimateRequest) -> AttitudeResult:
     return estimate_attitude(working, tel.ephemeris, tel.lm_vectors[req.lm_vector], tel.weights,
                              mode=req.mode, gravity_B=g_B,
                              gravity_sigma_rad=req.gravity_sigma_rad,
-                             gravity_vectors=tel.gravity_vectors, options=req.options)
+                             gravity_vectors=tel.gravity_vectors,
+                             lm_position_sigma_m=req.lm_position_sigma_m, options=req.options)
 
 
 def _finite_or_none(x: float):
@@ -122,6 +124,7 @@ def result_to_json(res: AttitudeResult, req: EstimateRequest) -> dict:
                                "trunnion": _finite_or_none(res.residual_rms_sigma[1])},
         "batches": list(res.batches),
         "lm_vector": req.lm_vector,
+        "lm_position_sigma_m": req.lm_position_sigma_m,
     }
     if req.mode == "II":
         out["gravity_vector"] = req.gravity

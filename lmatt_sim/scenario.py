@@ -57,6 +57,8 @@ class EstimateConfig(BaseModel):
     mode: Literal["I", "II"] = "I"
     gravity: Name | None = None
     gravity_sigma_mrad: float = Field(0.0, ge=0.0, le=100.0)
+    lm_position_sigma_m: float = Field(0.0, ge=0.0, le=100_000.0,
+                                       description="LM-vector 1σ per axis, considered in the covariance")
     gravity_tolerance_deg: float = Field(0.05, gt=0.0, le=10.0)
     edit_sigma: float = Field(4.0, gt=0.0, le=1000.0)
     expect: Outcome = "converged"
@@ -80,7 +82,8 @@ class EstimateConfig(BaseModel):
                                self.gravity_sigma_mrad * 1e-3,
                                ProcessorOptions(edit_sigma=self.edit_sigma,
                                                 gravity_tolerance_rad=math.radians(
-                                                    self.gravity_tolerance_deg)))
+                                                    self.gravity_tolerance_deg)),
+                               self.lm_position_sigma_m)
 
 
 class Scenario(SimulationConfig):

@@ -70,7 +70,8 @@ class Observations:
     ``t_s`` (N,) observation times; ``shaft_rad``, ``trunnion_rad`` (N,) observed;
     ``branch`` (N,) ±1 from the observed trunnion; ``u_los_L`` (N, 3) unit LOS in LV;
     ``seed`` (N,) True for the first frame of each batch (seeds the rates only);
-    ``batch`` (N,) index of the batch.  ``inv_dt`` (N,) is 1/(t_i − t_{i−1}) within a
+    ``batch`` (N,) index of the batch; ``range_m`` (N,) range to the CSM (m), or None.
+    ``inv_dt`` (N,) is 1/(t_i − t_{i−1}) within a
     batch (0 at seeds), ``u_los_L_T`` (3, N) the LOS components for the hot loop, and
     ``cos_trunnion_obs`` (N,) |cos T| of the observed angles.
     """
@@ -82,6 +83,7 @@ class Observations:
     u_los_L: NDArray[np.float64]
     seed: NDArray[np.bool_]
     batch: NDArray[np.int64]
+    range_m: NDArray[np.float64] | None = None
     inv_dt: NDArray[np.float64] = field(init=False, repr=False)
     u_los_L_T: NDArray[np.float64] = field(init=False, repr=False)
     _branch_pi: NDArray[np.float64] = field(init=False, repr=False)
@@ -119,8 +121,9 @@ def build_observations(batches: list[WorkingBatch], ephemeris: Ephemeris,
     # R_CM in LV: C_LV_SG(φ, λ) R_SG ; R_LM = (r, 0, 0)
     rho_L = r_cm_SG @ C_LV_SG(lm.latitude_rad, lm.longitude_rad).T
     rho_L[:, 0] -= lm.radius_m
-    u_L = rho_L / np.linalg.norm(rho_L, axis=1, keepdims=True)
-    return Observations(t, S, T, branch_of(T).astype(float), u_L, seed, batch)
+    range_m = np.linalg.norm(rho_L, axis=1)
+    u_L = rho_L / range_m[:, None]
+    return Observations(t, S, T, branch_of(T).astype(float), u_L, seed, batch, range_m)
 
 
 class Evaluation:

@@ -11,7 +11,9 @@ Given up to two working batches, the LM vector, the CSM ephemeris and a mode:
   parameters: with Σ AᵀWA = [[N11, N1g], [Ng1, Ngg]] and P_g the covariance of (α2, α3),
   P11 = N11⁻¹ + N11⁻¹ N1g P_g Ng1 N11⁻¹ and P1g = −N11⁻¹ N1g P_g.  ``gravity_sigma_rad``
   (isotropic direction error of g, default 0: the gravity angles are treated as exact)
-  gives P_g = σ² diag(1, 1/cos² α2).
+  gives P_g = σ² diag(1, 1/cos² α2);
+* ``lm_position_sigma_m`` > 0 adds the LM vector's uncertainty to the covariance of the
+  adjusted states as a consider parameter (:mod:`~estimators.attitude.consider`).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from ..conventions.gravity import tilt_from_gravity
 from ..conventions.radar import los_from_angles
 from ..conventions.rotations import alpha_from_C_BL, wrap_2pi, wrap_pi
 from ..ephemeris import Ephemeris
+from .consider import consider_sensitivity, lm_position_partials
 from .gravity_check import GravityCheck, GravityVector, check_lm_stationary
 from .model import LmVector, Observations, WeightModel, build_observations
 from .preprocess import WorkingBatch
@@ -98,6 +101,7 @@ def estimate_attitude(batches: list[WorkingBatch], ephemeris: Ephemeris, lm: LmV
                       weights: WeightModel, *, mode: str = "I",
                       gravity_B: NDArray | None = None, gravity_sigma_rad: float = 0.0,
                       gravity_vectors: list[GravityVector] = (),
+                      lm_position_sigma_m: float = 0.0,
                       options: ProcessorOptions = ProcessorOptions()) -> AttitudeResult:
     """Determine the LM attitude from one or two working batches.
 
@@ -111,6 +115,8 @@ def estimate_attitude(batches: list[WorkingBatch], ephemeris: Ephemeris, lm: LmV
     gravity_B : (3,) gravity in NB for mode II.
     gravity_sigma_rad : direction uncertainty of ``gravity_B`` for the mode II covariance.
     gravity_vectors : all telemetered gravity vectors, for the two-batch LM-moved check.
+    lm_position_sigma_m : 1σ error (m) of the LM vector on each LV axis, carried into the
+        covariance as a consider parameter (default 0: the note's covariance).
 
     Returns an :class:`AttitudeResult`; data that cannot give an attitude come back with a
     status other than ``converged`` and a one-line ``message``, never as numbers.
@@ -161,6 +167,13 @@ def estimate_attitude(batches: list[WorkingBatch], ephemeris: Ephemeris, lm: LmV
         P[0, 0] = n11_inv + k @ Pg @ k
         P[0, 1:] = P[1:, 0] = -k @ Pg
         P[1:, 1:] = Pg
+    if lm_position_sigma_m > 0:
+        # consider the LM vector: P += S P_r Sᵀ, S = N⁻¹ AᵀW H, P_r = σ² I (LV axes)
+        H = lm_position_partials(obs, sol.alpha_rad, lm)
+        w = np.where(np.concatenate([sol.used, sol.used]), sol.evaluation.weight, 0.0)
+        S = consider_sensitivity(sol.evaluation.A, w, H, free)
+        idx = np.ix_(free, free)
+        P[idx] += lm_position_sigma_m**2 * (S @ S.T)
     P = 0.5 * (P + P.T)
     ev, used = sol.evaluation, sol.used
     rS, rT = ev.r_shaft[used], ev.r_trunnion[used]
