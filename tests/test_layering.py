@@ -6,7 +6,8 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-FORBIDDEN = {"mujoco", "rerun", "trimesh", "lmatt_sim", "pydantic", "yaml", "matplotlib"}
+FORBIDDEN = {"mujoco", "rerun", "trimesh", "lmatt_sim", "pydantic", "yaml", "matplotlib", "dask",
+             "distributed", "pyarrow"}
 
 
 def test_no_forbidden_imports_in_source():

@@ -12,6 +12,8 @@ parameter.  Kinds are pickled to the workers by reference: they live in importab
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
+
 import hashlib
 import json
 from collections import OrderedDict
@@ -67,7 +69,7 @@ class ProcessCache:
         return value
 
 
-class Kind:
+class Kind(ABC):
     """Interface of a base kind (see the module docstring)."""
 
     name: str = ""
@@ -78,14 +80,16 @@ class Kind:
     #: whether a case's result depends on its seed (a covariance run does not)
     uses_seed: bool = True
 
+    @abstractmethod
     def load_base(self, file: str, sweep_source: str):
-        raise NotImplementedError
+        """The :class:`Base` named by ``file`` (resolved against ``sweep_source``)."""
 
+    @abstractmethod
     def parse(self, base: Base, document: dict, source: str):
-        raise NotImplementedError
+        """Validate one case's document; raise ``InputError`` naming the key path."""
 
+    @abstractmethod
     def run_batch(self, obj, key: str, seeds: list[int], context: dict) -> list:
         """One entry per seed: a list of row dicts (the kind's ``columns``), or the exception
         the case raised.  ``key`` identifies ``obj`` (a digest) for per-process caching;
         ``context`` carries engine settings (e.g. ``settle_cache`` directory)."""
-        raise NotImplementedError
