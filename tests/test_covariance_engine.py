@@ -11,24 +11,16 @@ import sys
 import numpy as np
 import pytest
 
-from estimators.conventions.constants import FT_M, GM_MOON_M3_S2, NMI_M, R_MOON_M
-from estimators.covariance import (CorrectionCriteria, MeasurementSet, RendezvousGeometry,
-                                   SystemErrors, batch_update, build_timeline, cw_transition,
-                                   hohmann_rendezvous, implementation_error_covariance,
+from estimators.conventions.constants import FT_M, NMI_M
+from estimators.covariance import (CorrectionCriteria, MeasurementSet, SystemErrors,
+                                   batch_update, build_timeline, cw_transition,
+                                   implementation_error_covariance,
                                    inertial_to_lvlh, integrate_arc, joseph_update,
                                    propagate_covariance, run_covariance, sequential_update,
                                    symplectic_inverse, unsensed_imu_error_covariance)
 from estimators.kepler import propagate
+from rendezvous_reference import GEOMETRY, MU
 
-MU = GM_MOON_M3_S2
-GEOMETRY = RendezvousGeometry(R_MOON_M + 50_000 * FT_M, R_MOON_M + 80 * NMI_M, MU, 6 * NMI_M,
-                              ((30_400 * FT_M, 100 * FT_M), (9_120 * FT_M, 20 * FT_M),
-                               (1_520 * FT_M, 5 * FT_M)), 250 * FT_M)
-
-
-@pytest.fixture(scope="module")
-def ref():
-    return hohmann_rendezvous(GEOMETRY)
 
 
 def _scaled(phi, r_m, v_m_s):

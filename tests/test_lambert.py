@@ -12,20 +12,11 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import least_squares
 
-from estimators.conventions.constants import FT_M, GM_MOON_M3_S2, NMI_M, R_MOON_M
-from estimators.covariance import RendezvousGeometry, hohmann_rendezvous, integrate_arc
+from estimators.covariance import integrate_arc
 from estimators.kepler import propagate, propagate_states, transition_matrix
 from estimators.lambert import lambert, stumpff
+from rendezvous_reference import MU
 
-MU = GM_MOON_M3_S2
-GEOMETRY = RendezvousGeometry(R_MOON_M + 50_000 * FT_M, R_MOON_M + 80 * NMI_M, MU, 6 * NMI_M,
-                              ((30_400 * FT_M, 100 * FT_M), (9_120 * FT_M, 20 * FT_M),
-                               (1_520 * FT_M, 5 * FT_M)), 250 * FT_M)
-
-
-@pytest.fixture(scope="module")
-def ref():
-    return hohmann_rendezvous(GEOMETRY)
 
 
 def test_curtis_example_5_2():
