@@ -147,9 +147,10 @@ def test_models_and_scenarios_are_found_after_a_non_editable_install(tmp_path):
         [sys.executable, "-c", "import sys; from setuptools import build_meta as b; "
          "print(b.build_wheel(sys.argv[1]))", str(dist)],
         cwd=src, capture_output=True, text=True)
-    if build.returncode != 0:
-        pytest.skip(f"cannot build a wheel with setuptools {setuptools.__version__} "
-                    f"(pyproject.toml needs >= 77): {build.stderr.strip().splitlines()[-1:]}")
+    if build.returncode != 0 and int(setuptools.__version__.split(".")[0]) < 77:
+        pytest.skip(f"setuptools {setuptools.__version__} is older than the 77 pyproject.toml "
+                    f"needs (the test extra installs a newer one)")
+    assert build.returncode == 0, build.stderr   # a packaging defect fails, never skips
     wheel = dist / build.stdout.strip().splitlines()[-1]
     names = zipfile.ZipFile(wheel).namelist()
     for f in ("lm.xml", "scene.xml", "README.md", "CHANGELOG.md"):
