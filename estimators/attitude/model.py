@@ -22,7 +22,6 @@ from numpy.typing import NDArray
 
 from ..conventions.frames import C_LV_SG
 from ..conventions.radar import branch_of
-from ..conventions.rotations import C_BL_from_alpha
 from ..ephemeris import Ephemeris
 from .preprocess import WorkingBatch
 from .sums import rotate
@@ -128,6 +127,7 @@ class Observations:
     _neg_c: NDArray[np.float64] = field(init=False, repr=False)
     _seed_rows: NDArray[np.int64] = field(init=False, repr=False)
     _V_template: NDArray[np.float64] = field(init=False, repr=False)
+    _one_branch: bool = field(init=False, repr=False)
 
     def __post_init__(self):
         inv_dt = np.zeros(self.t_s.size)
@@ -148,6 +148,7 @@ class Observations:
         V = np.zeros((3, 2 * self.n))
         V[1, : self.n] = -1.0
         object.__setattr__(self, "_V_template", V)
+        object.__setattr__(self, "_one_branch", bool(np.all(self.branch == self.branch[:1])))
 
     def weight_rows(self, weights: "WeightModel") -> tuple[NDArray, NDArray, NDArray]:
         """Per-row coefficients (2N,) of a weight model for these frames: the rate factor
@@ -283,6 +284,22 @@ def _wrap(x: NDArray) -> NDArray:
     return x
 
 
+def _rotations(alpha: NDArray) -> NDArray:
+    """F(α) = R3(α3) R2(α2) R1(α1) (the note's F11..F33) and the rotation axes
+    E = (e1; e2; e3) in NB, (2, 3, 3), from one set of scalar sines and cosines."""
+    c1, s1 = math.cos(alpha[0]), math.sin(alpha[0])
+    c2, s2 = math.cos(alpha[1]), math.sin(alpha[1])
+    c3, s3 = math.cos(alpha[2]), math.sin(alpha[2])
+    return np.array([[[c3 * c2, s3 * c1 + c3 * s2 * s1, s3 * s1 - c3 * s2 * c1],
+                      [-s3 * c2, c3 * c1 - s3 * s2 * s1, c3 * s1 + s3 * s2 * c1],
+                      [s2, -c2 * s1, c2 * c1]],
+                     [[c3 * c2, -s3 * c2, s2], [s3, c3, 0.0], [0.0, 0.0, 1.0]]])
+
+
+#: (−1, +1) down a column: the signs of the trunnion partials' X and Z components.
+_SIGNS = np.array([[-1.0], [1.0]])
+
+
 def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = None,
              partials: bool = True) -> Evaluation:
     """Computed angles, residuals and (optionally) partials and σ at attitude ``alpha``.
@@ -290,12 +307,16 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
     Vectorised over frames; the only trigonometry per frame is two atan2.  The rotation
     of the LOS is a BLAS product kept on the calling thread (:mod:`.sums`).
     """
+    CE = _rotations(alpha)
     # c u_B = F(α) (c u_L): the body LOS on the observation's branch c
-    cX, cY, cZ = rotate(C_BL_from_alpha(alpha), obs._cu_T)
+    cu = rotate(CE[0], obs._cu_T)
+    cX, cY, cZ = cu
     n = cX.size
     c = obs.branch
-    # ρ = √(X² + Z²)
-    rxz = np.hypot(cX, cZ)
+    # ρ² = X² + Z²,  ρ = √(X² + Z²)
+    r2 = cX * cX
+    r2 += cZ * cZ
+    rxz = np.sqrt(r2)
     # S = atan2(cX, cZ), T = atan2(−Y, c ρ)
     ST = np.empty((2, n))
     np.arctan2(cX, cZ, out=ST[0])
@@ -316,36 +337,37 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
         # ∂y/∂α_j = e_j · (∇y_B × u_B) with
         #   ∇S × u = (XY/ρ², −1, ZY/ρ²),   ∇T × u = c (−Z, 0, X)/ρ      (ρ² = X² + Z²)
         # and e1 = (c3 c2, −s3 c2, s2), e2 = (s3, c3, 0), e3 = (0, 0, 1):  A = E V.
-        # (XY = cX cY and ZY = cZ cY since c² = 1)
+        # (XY = cX cY and ZY = cZ cY since c² = 1; rows 0 and 2 of V are written as
+        # pairs: (cX, cZ) q on the shaft rows, (−cZ, cX)/ρ on the trunnion rows)
         V = obs._V_template.copy()
-        inv = 1.0 / np.maximum(rxz, 1e-300)
+        inv = np.maximum(rxz, 1e-300)
+        np.divide(1.0, inv, out=inv)
         q = cY * inv
         q *= inv
-        np.multiply(cX, q, out=V[0, :n])
-        np.multiply(cZ, q, out=V[2, :n])
-        np.multiply(cZ, inv, out=V[0, n:])
-        np.negative(V[0, n:], out=V[0, n:])
-        np.multiply(cX, inv, out=V[2, n:])
-        s2, c2 = math.sin(alpha[1]), math.cos(alpha[1])
-        s3, c3 = math.sin(alpha[2]), math.cos(alpha[2])
-        E = np.array([[c3 * c2, -s3 * c2, s2], [s3, c3, 0.0], [0.0, 0.0, 1.0]])
-        rotate(E, V, out=AR[:3])
+        np.multiply(cu[::2], q, out=V[::2, :n])
+        np.multiply(cu[::-2], _SIGNS * inv, out=V[::2, n:])
+        rotate(CE[1], V, out=AR[:3])
     if weights is None:
         return Evaluation(ST[0], ST[1], residual, rxz, AR)
     # Rates on branch +1 (S1 = S − π, T1 = −(T − π) on branch −1): a change of branch
-    # between frames cannot fake a jump, and |Ṡ|, |Ṫ| are the same on both branches.
+    # between frames cannot fake a jump, and |Ṡ|, |Ṫ| are the same on both branches
+    # (so frames all on one branch difference S and T as they are).
     # Differences of angles are wrapped: |wrap(Δ)| = min(|Δ|, 2π − |Δ|) for |Δ| < 2π.
     # The shaft and trunnion rows are differenced as one array: the difference across
     # the two halves lands on a seed row (the first frame), which is overwritten.
     rate, floor, coeff = obs.weight_rows(weights)
-    D = ST.reshape(2 * n) - obs._branch_pi2
-    D[n:] *= c
-    d = np.abs(D[1:] - D[:-1])
-    np.minimum(d, _TWO_PI - d, out=d)
+    D = ST.reshape(2 * n)
+    if not obs._one_branch:
+        D = D - obs._branch_pi2
+        D[n:] *= c
     # σ̃ = σ/s:  σ_S = k1 + |k2 Ṡ|,  σ_T = k3 + |k4 Ṫ|,  Ṡ_i = (S_i − S_{i−1}) / (t_i − t_{i−1})
     sigma = np.empty(2 * n)
-    np.multiply(d, rate[1:], out=sigma[1:])
-    sigma[1:] += floor[1:]
+    d = sigma[1:]
+    np.subtract(D[1:], D[:-1], out=d)
+    np.abs(d, out=d)
+    np.minimum(d, _TWO_PI - d, out=d)
+    d *= rate[1:]
+    d += floor[1:]
     # the first frame of each batch only seeds the differences
     sigma[obs._seed_rows] = np.inf
     # w̃ = (C/C_max)/σ̃² = W / scale  (W_S = C1/σ_S², W_T = C2/σ_T²), divided twice so

@@ -31,6 +31,7 @@ attitude cannot be told from the truth by any method.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -76,6 +77,13 @@ def _normal_quantile_abs(q: float) -> float:
 _C_REWEIGHT = _truncated_second_moment(_REWEIGHT_CUT)
 
 
+@lru_cache(maxsize=64)
+def _lts_factor(m: int) -> float:
+    """c(h/m) = E[z² | |z| ≤ t] with P(|z| ≤ t) = h/m, h = ⌈m/2⌉ (1 when h = m)."""
+    q = ((m + 1) // 2) / m
+    return _truncated_second_moment(_normal_quantile_abs(q)) if q < 1 else 1.0
+
+
 def robust_scale(z: NDArray) -> float:
     """Robust scale of normalised residuals ``z`` (any shape; |z| used), 1 for N(0, 1).
 
@@ -84,27 +92,30 @@ def robust_scale(z: NDArray) -> float:
     """
     z2 = np.array(np.ravel(z), dtype=float)
     np.multiply(z2, z2, out=z2)
-    finite = np.isfinite(z2)
-    if not finite.all():
-        z2 = z2[finite]
+    # one sum tells whether every z² is finite (a finite sum can only hide nothing; an
+    # infinite one may be an overflow, so the mask decides)
+    if not math.isfinite(float(z2.sum())):
+        z2 = z2[np.isfinite(z2)]
     m = z2.size
     if m < 4:
         return 1.0
     h = (m + 1) // 2
-    q = h / m
-    c = _truncated_second_moment(_normal_quantile_abs(q)) if q < 1 else 1.0
     # s₀² = mean of the h smallest z² / c(h/m)
-    s2 = float(np.partition(z2, h - 1)[:h].sum()) / h / c
+    s2 = float(np.partition(z2, h - 1)[:h].sum()) / h / _lts_factor(m)
     cut2 = _REWEIGHT_CUT * _REWEIGHT_CUT
+    k_last = -1
     for _ in range(3):
         if not s2 > 0:
             return 1.0
         # s² = mean z² of the rows with |z| ≤ 2.5 s, over the truncated-normal factor
         inside = z2 <= cut2 * s2
         k = int(np.count_nonzero(inside))
-        if k < h // 2:
+        # the sets |z| ≤ 2.5 s are nested in s: the same count is the same rows, and s²
+        # would come out unchanged (a fixed point)
+        if k < h // 2 or k == k_last:
             break
         s2 = float(z2.sum(where=inside)) / k / _C_REWEIGHT
+        k_last = k
     return math.sqrt(s2) if s2 > 0 else 1.0
 
 
