@@ -39,8 +39,8 @@ from numpy.typing import NDArray
 
 from .gravity_rows import GravityRows
 from .model import Evaluation, Observations, WeightModel, evaluate
-from .processor import (ProcessorOptions, Solution, Status, _edit, _rms_z, edit_rounds,
-                        frame_classes, robust_start)
+from .editing import _edit, _observed_masks, edit_rounds, frame_classes, robust_start
+from .processor import ProcessorOptions, Solution, Status, _rms_z
 from .sums import gram
 from .systematics import Systematics
 
@@ -209,7 +209,7 @@ def solve_fused(obs: Observations, weights: WeightModel, alpha0: NDArray,
     (the fit for converged solutions).  ``gravity`` None gives the RR-only estimate with
     the systematic states (used for the gravity tilt check)."""
     model = _Model(obs, weights, gravity, syst, opt)
-    active = ~obs.seed & ~(obs.cos_trunnion_obs < opt.min_cos_trunnion)
+    active = _observed_masks(obs, opt).active
     alpha = np.array(alpha0, dtype=float)
     history = [alpha]
     ev = evaluate(obs, alpha, weights)

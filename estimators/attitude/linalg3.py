@@ -22,6 +22,8 @@ def solve_small(N: list[list[float]], b: list[float], max_condition: float):
     (Hadamard's ratio, 1 for a diagonal N and 0 for a singular one).
     """
     n = len(b)
+    if n == 3:
+        return _solve3(N, b, max_condition)
     if n == 1:
         return [b[0] / N[0][0]] if N[0][0] > 0 else None
     m = _diag_max(N)
@@ -36,14 +38,23 @@ def solve_small(N: list[list[float]], b: list[float], max_condition: float):
         if not (a > 0 and d > 0 and det > a * d / max_condition):
             return None
         return [(d * b[0] - bb * b[1]) / det, (a * b[1] - bb * b[0]) / det]
+
+
+def _solve3(N, b, max_condition):
+    """:func:`solve_small` of order 3, written out (it runs once per iteration)."""
     (a, bb, c), (_, d, e), (_, _, f) = N
+    m = max(abs(a), abs(d), abs(f))
+    if not (0.0 < m < math.inf):
+        return None
+    # N x = b  ⇔  (N/m) x = b/m
+    a, bb, c, d, e, f = a / m, bb / m, c / m, d / m, e / m, f / m
+    x0, x1, x2 = b[0] / m, b[1] / m, b[2] / m
     # cofactors of the symmetric matrix [[a, bb, c], [bb, d, e], [c, e, f]]
     A11, A12, A13 = d * f - e * e, c * e - bb * f, bb * e - c * d
     A22, A23, A33 = a * f - c * c, bb * c - a * e, a * d - bb * bb
     det = a * A11 + bb * A12 + c * A13
     if not (a > 0 and d > 0 and f > 0 and det > a * d * f / max_condition):
         return None
-    x0, x1, x2 = b
     return [(A11 * x0 + A12 * x1 + A13 * x2) / det,
             (A12 * x0 + A22 * x1 + A23 * x2) / det,
             (A13 * x0 + A23 * x1 + A33 * x2) / det]
@@ -61,6 +72,10 @@ def eig_extremes(N: list[list[float]]) -> tuple[float, float]:
     m = _diag_max(N)
     if not (0.0 < m < math.inf):
         return (0.0, 0.0) if m == 0.0 else (math.nan, math.nan)
+    if n == 3:
+        (a, b, c), (_, d, e), (_, _, f) = N
+        lo, hi = _eig_unit3(a / m, b / m, c / m, d / m, e / m, f / m)
+        return lo * m, hi * m
     lo, hi = _eig_unit([[x / m for x in row] for row in N])
     return lo * m, hi * m
 
@@ -75,6 +90,10 @@ def _eig_unit(N):
         m, r = 0.5 * (a + d), math.hypot(0.5 * (a - d), b)
         return m - r, m + r
     (a, b, c), (_, d, e), (_, _, f) = N
+    return _eig_unit3(a, b, c, d, e, f)
+
+
+def _eig_unit3(a, b, c, d, e, f):
     p1 = b * b + c * c + e * e
     q = (a + d + f) / 3.0
     p2 = (a - q) ** 2 + (d - q) ** 2 + (f - q) ** 2 + 2.0 * p1

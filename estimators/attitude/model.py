@@ -24,7 +24,7 @@ from ..conventions.frames import C_LV_SG
 from ..conventions.radar import branch_of
 from ..ephemeris import Ephemeris
 from .preprocess import WorkingBatch
-from .sums import rotate
+from .sums import CHUNK, rotate
 
 __all__ = ["LmVector", "WeightModel", "Observations", "Evaluation", "build_observations",
            "evaluate"]
@@ -271,6 +271,9 @@ class Evaluation:
 
 
 _TWO_PI = 2.0 * math.pi
+# the reductions themselves (ndarray.max and .min add a Python-level wrapper per call)
+_max = np.maximum.reduce
+_min = np.minimum.reduce
 _INV_TWO_PI = 1.0 / _TWO_PI
 
 
@@ -308,10 +311,11 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
     of the LOS is a BLAS product kept on the calling thread (:mod:`.sums`).
     """
     CE = _rotations(alpha)
+    n = obs.t_s.size
+    small = n <= CHUNK            # one BLAS call on the calling thread (:mod:`.sums`)
     # c u_B = F(α) (c u_L): the body LOS on the observation's branch c
-    cu = rotate(CE[0], obs._cu_T)
+    cu = np.matmul(CE[0], obs._cu_T) if small else rotate(CE[0], obs._cu_T)
     cX, cY, cZ = cu
-    n = cX.size
     c = obs.branch
     # ρ² = X² + Z²,  ρ = √(X² + Z²)
     r2 = cX * cX
@@ -329,7 +333,7 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
     else:
         residual = obs._observed - ST.reshape(2 * n)
     # Δy = observed − computed, wrapped to (−π, π] (a no-op unless some |Δy| ≥ π)
-    if residual.max() >= math.pi or residual.min() <= -math.pi:
+    if _max(residual) >= math.pi or _min(residual) <= -math.pi:
         _wrap(residual)
     if partials:
         # The note's partials (conventions.radar.angle_partials) from the body LOS: a turn
@@ -346,7 +350,10 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
         q *= inv
         np.multiply(cu[::2], q, out=V[::2, :n])
         np.multiply(cu[::-2], _SIGNS * inv, out=V[::2, n:])
-        rotate(CE[1], V, out=AR[:3])
+        if small:
+            np.matmul(CE[1], V, out=AR[:3])
+        else:
+            rotate(CE[1], V, out=AR[:3])
     if weights is None:
         return Evaluation(ST[0], ST[1], residual, rxz, AR)
     # Rates on branch +1 (S1 = S − π, T1 = −(T − π) on branch −1): a change of branch

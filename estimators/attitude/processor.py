@@ -44,8 +44,8 @@ from numpy.typing import NDArray
 
 from .linalg3 import eig_extremes, solve_small
 from .options import ProcessorOptions, Status
-from .model import Evaluation, Observations, WeightModel, evaluate
-from .robust import frame_z, lts_start, robust_scale
+from .editing import _edit, _observed_masks, edit_rounds, frame_classes, robust_start
+from .model import Evaluation, Observations, WeightModel, _min, evaluate
 from .sums import dot, gram
 
 __all__ = ["ProcessorOptions", "Status", "Solution", "solve"]
@@ -166,31 +166,37 @@ def _gauss_newton(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: 
     history = []
     zero = np.zeros(3)
     previous = math.inf  # size of the previous full Gauss–Newton correction
-    accepted2 = np.concatenate([accepted, accepted]).astype(float)
     n_accepted = int(np.count_nonzero(accepted))
+    n = accepted.size
+    accepted2 = np.empty(2 * n)      # the accepted set on both rows, as weights' factor
+    accepted2[:n] = accepted
+    accepted2[n:] = accepted
+    all_free = len(free) == 3
+    min_cos = opt.min_cos_trunnion
     for it in range(1, opt.max_iterations + 1):
-        if ev.cos_trunnion.min() >= opt.min_cos_trunnion:
+        if _min(ev.cos_trunnion) >= min_cos:
             n_usable = n_accepted            # no computed angle near the singularity
             # W_S = C1/σ_S², W_T = C2/σ_T², from the computed angles at this iterate
             w = ev.w * accepted2
         else:
-            usable = accepted & (ev.cos_trunnion >= opt.min_cos_trunnion)
+            usable = accepted & (ev.cos_trunnion >= min_cos)
             n_usable = int(np.count_nonzero(usable))
             w = _weights(ev, usable)
         if n_usable < opt.min_frames:
             return (Status.TOO_FEW_FRAMES, alpha, ev, zero, it - 1, history,
                     f"{n_usable} usable frame(s), at least {opt.min_frames} needed", contraction)
-        G = _normal_equations(ev, w)
-        N = [G[0][:3], G[1][:3], G[2][:3]]
-        b = [G[0][3], G[1][3], G[2][3]]
-        J = G[3][3]
+        (N0, N1, N2, N3) = _normal_equations(ev, w)
+        N = [N0[:3], N1[:3], N2[:3]]
+        b = [N0[3], N1[3], N2[3]]
+        J = N3[3]
         # ΔF = (Σ AᵀWA)⁻¹ (Σ AᵀW Δy) over the free states
-        dx = solve_small(*_sub(N, b, free), opt.max_condition)
+        Nf, bf = (N, b) if all_free else _sub(N, b, free)
+        dx = solve_small(Nf, bf, opt.max_condition)
         if dx is None:
-            reason = (_observability(_sub(N, b, free)[0], weights.scale, opt)
+            reason = (_observability(Nf, weights.scale, opt)
                       or "the normal matrix is singular")
             return Status.UNOBSERVABLE, alpha, ev, zero, it - 1, history, reason, contraction
-        step = max(abs(x) for x in dx)
+        step = max(map(abs, dx))
         # Converged when the correction is within tolerance, or when the error left after
         # applying it, estimated from the observed contraction ρ = |ΔF_k| / |ΔF_k−1| as
         # |ΔF_k| ρ / (1 − ρ), is (only trusted for clearly contracting iterations, ρ < 0.1).
@@ -198,8 +204,7 @@ def _gauss_newton(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: 
         if previous < math.inf:
             contraction = rho
         if step <= opt.convergence_rad or (rho < 0.1 and step * rho / (1.0 - rho) <= opt.convergence_rad):
-            final = zero.copy()
-            final[list(free)] = dx
+            final = np.array(dx) if all_free else _embed(dx, free)
             return Status.CONVERGED, alpha, ev, final, it, history, N, contraction
         previous = step
         if step > opt.max_step_rad:
@@ -207,9 +212,7 @@ def _gauss_newton(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: 
             step = opt.max_step_rad
             previous = math.inf  # a capped step says nothing about the contraction
         for _ in range(30):
-            trial = alpha.copy()
-            for k, j in enumerate(free):
-                trial[j] += dx[k]
+            trial = alpha + (np.array(dx) if all_free else _embed(dx, free))
             ev_t = evaluate(obs, trial, weights)
             J_t = _cost(ev_t, w)
             # divergence guard: accept only steps that do not increase the weighted cost
@@ -228,124 +231,11 @@ def _gauss_newton(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: 
             f"no convergence in {opt.max_iterations} iterations", contraction)
 
 
-def _edit(obs: Observations, ev: Evaluation, active: NDArray, opt: ProcessorOptions,
-          residual: NDArray | None = None) -> NDArray:
-    """The accepted set (N,) after a converged round: |z_S|, |z_T| ≤ edit_sigma · s, with
-    the robust scale s = max(1, :func:`~estimators.attitude.robust.robust_scale`) of the
-    active rows (``residual``: the model's residuals when they are not ``ev.residual``)."""
-    z_rows = _row_z(ev, residual)
-    n = ev.n
-    z = np.maximum(z_rows[:n], z_rows[n:])
-    rejected = active & (z > opt.edit_sigma)
-    if not rejected.any():
-        return active
-    return active & (z <= opt.edit_sigma * _scale(ev, active, opt, z_rows=z_rows))
-
-
-def _row_z(ev: Evaluation, residual: NDArray | None = None) -> NDArray:
-    """|Δy|/σ of every row (2N,), in units of σ."""
-    r = ev.residual if residual is None else residual
-    return np.abs(r) / (ev._sigma_scaled * ev._weights.sigma_unit_rad)
-
-
-def _scale(ev: Evaluation, active: NDArray, opt: ProcessorOptions,
-           residual: NDArray | None = None, z_rows: NDArray | None = None) -> float:
-    """max(1, robust scale) of the normalised residuals of the usable active rows: the
-    gate widens only when the data show more noise than the weights declare, and
-    contamination of any sign does not widen it (``z_rows``: :func:`_row_z`, if known)."""
-    pool = active & (ev.cos_trunnion >= opt.min_cos_trunnion)
-    z = _row_z(ev, residual) if z_rows is None else z_rows
-    return max(1.0, robust_scale(z[np.concatenate([pool, pool])]))
-
-
-def robust_start(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: Evaluation,
-                 active: NDArray, free: tuple[int, ...], opt: ProcessorOptions):
-    """The start and the first accepted set.
-
-    When the frames at ``alpha0`` show no gross error — none beyond twice the gate, and
-    at most max(2, 1 %) of them beyond the gate (a few frames just past it cannot pull a
-    least-squares solution by a fraction of its σ; ordinary editing takes them) —
-    ``alpha0`` with every active frame.  Otherwise the least-trimmed-squares attitude
-    (:func:`~estimators.attitude.robust.lts_start`) with the frames inside the gate
-    there (scale :func:`_scale`): gross errors are screened out before any least-squares
-    round, so they can neither pull the solution nor stall its convergence.
-    Returns ``(alpha, ev, accepted, robust)``.
-    """
-    usable = active & (ev.cos_trunnion >= opt.min_cos_trunnion)
-    z = frame_z(ev)[usable]
-    beyond = int(np.count_nonzero(z > opt.edit_sigma))
-    if not (np.any(z > 2.0 * opt.edit_sigma) or beyond > max(2, 0.01 * z.size)):
-        return alpha0, ev, active, False
-    alpha = lts_start(obs, weights, alpha0, usable, free, opt)
-    ev = evaluate(obs, alpha, weights)
-    z = frame_z(ev)
-    accepted = active & (z <= opt.edit_sigma * _scale(ev, active, opt))
-    return alpha, ev, accepted, True
-
-
-@dataclass
-class Rounds:
-    """What :func:`edit_rounds` ends with: the status, the last iterate ``alpha`` and its
-    evaluation ``ev``, the ``final`` correction still to apply (converged), the iteration
-    and round counts, the accepted iterates, ``detail`` (the round's normal matrix when
-    converged, else its reason), the ``accepted`` set and whether editing ended on the
-    cycle rule."""
-
-    status: Status
-    alpha: NDArray
-    ev: Evaluation
-    final: NDArray
-    iterations: int
-    rounds: int
-    history: list
-    detail: object
-    accepted: NDArray
-    cycle: bool
-
-
-def edit_rounds(round_fn, edit_fn, alpha: NDArray, ev: Evaluation, accepted: NDArray,
-                opt: ProcessorOptions) -> Rounds:
-    """The editing loop (module docstring, steps 3 and 4): ``round_fn(alpha, ev,
-    accepted, rho)`` runs one Gauss–Newton round (as :func:`_gauss_newton` returns);
-    ``edit_fn(alpha, ev)`` gives the accepted set after a converged round.  Ends on a fixed
-    point, a cycle or the round limit: at most ``max_edit_rounds`` + 1 rounds."""
-    seen = {accepted.tobytes(): 0}   # every accepted set so far → the round that used it
-    sets = [accepted]
-    last_round = cycle = False
-    rounds = iterations = 0
-    history = []
-    rho = math.inf
-    while True:
-        rounds += 1
-        status, alpha, ev, final, it, hist, detail, rho = round_fn(alpha, ev, accepted, rho)
-        iterations += it
-        history.extend(hist)
-        if status is not Status.CONVERGED or last_round:
-            break
-        new_accepted = edit_fn(alpha, ev)
-        if np.array_equal(new_accepted, accepted):
-            break                                   # a fixed point: editing is done
-        key = new_accepted.tobytes()
-        if key in seen or rounds >= opt.max_edit_rounds:
-            # a cycle (or the round limit): every frame rejected in it stays rejected
-            first = seen.get(key, len(sets) - 1)
-            new_accepted = np.logical_and.reduce(sets[first:] + [new_accepted])
-            last_round = cycle = True
-        seen[key] = len(sets)
-        sets.append(new_accepted)
-        accepted = new_accepted
-    return Rounds(status, alpha, ev, final, iterations, rounds, history, detail, accepted, cycle)
-
-
-def frame_classes(obs: Observations, ev: Evaluation, accepted: NDArray, opt: ProcessorOptions):
-    """(active, used, edited, singular) masks (N,) at the evaluation ``ev``."""
-    singular_obs = ~obs.seed & (obs.cos_trunnion_obs < opt.min_cos_trunnion)
-    active = ~obs.seed & ~singular_obs
-    singular_comp = ev.cos_trunnion < opt.min_cos_trunnion
-    used = accepted & ~singular_comp
-    edited = active & ~accepted & ~singular_comp
-    singular = ~obs.seed & (singular_obs | singular_comp)
-    return active, used, edited, singular
+def _embed(dx: list[float], free: tuple[int, ...]) -> NDArray:
+    """The correction of the ``free`` states as a full (3,) vector (zero elsewhere)."""
+    out = np.zeros(3)
+    out[list(free)] = dx
+    return out
 
 
 def solve(obs: Observations, weights: WeightModel, alpha0: NDArray,
@@ -357,7 +247,7 @@ def solve(obs: Observations, weights: WeightModel, alpha0: NDArray,
     Every valid frame ends in exactly one of: rate seed, ``used``, ``edited``, ``singular``.
     """
     free = tuple(free)
-    active = ~obs.seed & ~(obs.cos_trunnion_obs < opt.min_cos_trunnion)
+    active = _observed_masks(obs, opt).active
     alpha = np.array(alpha0, dtype=float)
     history = [alpha]
     ev = evaluate(obs, alpha, weights)
@@ -379,14 +269,16 @@ def solve(obs: Observations, weights: WeightModel, alpha0: NDArray,
         G = _normal_equations(ev, _weights(ev, used))
         N = [G[0][:3], G[1][:3], G[2][:3]]
     if status is Status.CONVERGED:
-        reason = _observability(_sub(N, [0.0] * 3, free)[0], weights.scale, opt,
+        reason = _observability(N if len(free) == 3 else _sub(N, [0.0] * 3, free)[0],
+                                weights.scale, opt,
                                 lambda: _rms_z(ev, used))
         if reason:
             status, message = Status.UNOBSERVABLE, reason
         alpha = alpha + out.final
         history.append(alpha)
+    sigma = ev.sigma
     return Solution(status, alpha, np.array(N), out.iterations, out.rounds, used, edited,
-                    singular, ev, ev.sigma_shaft, ev.sigma_trunnion, np.array(history),
+                    singular, ev, sigma[:ev.n], sigma[ev.n:], np.array(history),
                     message, free, weights.scale, out.cycle)
 
 

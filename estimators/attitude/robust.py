@@ -42,7 +42,7 @@ from .linalg3 import solve_small
 from .model import Evaluation, Observations, WeightModel, evaluate
 from .sums import gram
 
-__all__ = ["robust_scale", "lts_start", "frame_z", "N_PAIRS"]
+__all__ = ["robust_scale", "scale_of_squares", "lts_start", "frame_z", "N_PAIRS"]
 
 #: Candidate pairs of frames for the LTS start.
 N_PAIRS = 40
@@ -96,7 +96,13 @@ def robust_scale(z: NDArray) -> float:
     # infinite one may be an overflow, so the mask decides)
     if not math.isfinite(float(z2.sum())):
         z2 = z2[np.isfinite(z2)]
-    m = z2.size
+    return scale_of_squares(z2, z2.size)
+
+
+def scale_of_squares(z2: NDArray, m: int) -> float:
+    """:func:`robust_scale` from the squares z² (1-D, any order) of which exactly ``m`` are
+    finite and the others +inf (rows left out, which no step below can count); ``z2``
+    is not modified."""
     if m < 4:
         return 1.0
     h = (m + 1) // 2
