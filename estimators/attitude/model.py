@@ -290,13 +290,14 @@ def _wrap(x: NDArray) -> NDArray:
 def _rotations(alpha: NDArray) -> NDArray:
     """F(α) = R3(α3) R2(α2) R1(α1) (the note's F11..F33) and the rotation axes
     E = (e1; e2; e3) in NB, (2, 3, 3), from one set of scalar sines and cosines."""
-    c1, s1 = math.cos(alpha[0]), math.sin(alpha[0])
-    c2, s2 = math.cos(alpha[1]), math.sin(alpha[1])
-    c3, s3 = math.cos(alpha[2]), math.sin(alpha[2])
-    return np.array([[[c3 * c2, s3 * c1 + c3 * s2 * s1, s3 * s1 - c3 * s2 * c1],
-                      [-s3 * c2, c3 * c1 - s3 * s2 * s1, c3 * s1 + s3 * s2 * c1],
-                      [s2, -c2 * s1, c2 * c1]],
-                     [[c3 * c2, -s3 * c2, s2], [s3, c3, 0.0], [0.0, 0.0, 1.0]]])
+    a1, a2, a3 = alpha.tolist() if isinstance(alpha, np.ndarray) else alpha
+    c1, s1 = math.cos(a1), math.sin(a1)
+    c2, s2 = math.cos(a2), math.sin(a2)
+    c3, s3 = math.cos(a3), math.sin(a3)
+    return np.array([c3 * c2, s3 * c1 + c3 * s2 * s1, s3 * s1 - c3 * s2 * c1,
+                     -s3 * c2, c3 * c1 - s3 * s2 * s1, c3 * s1 + s3 * s2 * c1,
+                     s2, -c2 * s1, c2 * c1,
+                     c3 * c2, -s3 * c2, s2, s3, c3, 0.0, 0.0, 0.0, 1.0]).reshape(2, 3, 3)
 
 
 #: (−1, +1) down a column: the signs of the trunnion partials' X and Z components.
@@ -333,7 +334,7 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
     else:
         residual = obs._observed - ST.reshape(2 * n)
     # Δy = observed − computed, wrapped to (−π, π] (a no-op unless some |Δy| ≥ π)
-    if _max(residual) >= math.pi or _min(residual) <= -math.pi:
+    if _max(np.abs(residual)) >= math.pi:
         _wrap(residual)
     if partials:
         # The note's partials (conventions.radar.angle_partials) from the body LOS: a turn
@@ -363,6 +364,7 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
     # The shaft and trunnion rows are differenced as one array: the difference across
     # the two halves lands on a seed row (the first frame), which is overwritten.
     rate, floor, coeff = obs.weight_rows(weights)
+    rate1, floor1 = rate[1:], floor[1:]
     D = ST.reshape(2 * n)
     if not obs._one_branch:
         D = D - obs._branch_pi2
@@ -373,8 +375,8 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
     np.subtract(D[1:], D[:-1], out=d)
     np.abs(d, out=d)
     np.minimum(d, _TWO_PI - d, out=d)
-    d *= rate[1:]
-    d += floor[1:]
+    d *= rate1
+    d += floor1
     # the first frame of each batch only seeds the differences
     sigma[obs._seed_rows] = np.inf
     # w̃ = (C/C_max)/σ̃² = W / scale  (W_S = C1/σ_S², W_T = C2/σ_T²), divided twice so

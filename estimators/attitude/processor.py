@@ -46,7 +46,7 @@ from .linalg3 import eig_extremes, solve_small
 from .options import ProcessorOptions, Status
 from .editing import _edit, _observed_masks, edit_rounds, frame_classes, robust_start
 from .model import Evaluation, Observations, WeightModel, _min, evaluate
-from .sums import dot, gram
+from .sums import CHUNK, dot, gram
 
 __all__ = ["ProcessorOptions", "Status", "Solution", "solve"]
 
@@ -173,6 +173,7 @@ def _gauss_newton(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: 
     accepted2[n:] = accepted
     all_free = len(free) == 3
     min_cos = opt.min_cos_trunnion
+    small = 2 * n <= CHUNK
     for it in range(1, opt.max_iterations + 1):
         if _min(ev.cos_trunnion) >= min_cos:
             n_usable = n_accepted            # no computed angle near the singularity
@@ -185,7 +186,9 @@ def _gauss_newton(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: 
         if n_usable < opt.min_frames:
             return (Status.TOO_FEW_FRAMES, alpha, ev, zero, it - 1, history,
                     f"{n_usable} usable frame(s), at least {opt.min_frames} needed", contraction)
-        (N0, N1, N2, N3) = _normal_equations(ev, w)
+        AR = ev.AR
+        # G = Σ [A; Δy] W [A; Δy]ᵀ (:func:`_normal_equations`; one BLAS call on this thread)
+        (N0, N1, N2, N3) = (np.matmul(AR * w, AR.T) if small else gram(AR * w, AR)).tolist()
         N = [N0[:3], N1[:3], N2[:3]]
         b = [N0[3], N1[3], N2[3]]
         J = N3[3]
@@ -214,7 +217,8 @@ def _gauss_newton(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: 
         for _ in range(30):
             trial = alpha + (np.array(dx) if all_free else _embed(dx, free))
             ev_t = evaluate(obs, trial, weights)
-            J_t = _cost(ev_t, w)
+            r_t = ev_t.residual
+            J_t = float(np.dot(w * r_t, r_t)) if small else _cost(ev_t, w)
             # divergence guard: accept only steps that do not increase the weighted cost
             if J_t <= J * (1.0 + 1e-12):
                 break
