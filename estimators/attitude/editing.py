@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 
 from .model import Evaluation, Observations, WeightModel, _max, _min, evaluate
 from .options import ProcessorOptions, Status
-from .robust import frame_z, lts_start, scale_of_squares
+from .robust import frame_z, lts_start, robust_scale, scale_of_squares
 
 __all__ = ["Rounds", "edit_rounds", "frame_classes", "robust_start"]
 
@@ -24,8 +24,8 @@ class _Masks:
     """Frame masks from the observed angles (cached per ``min_cos_trunnion`` on the
     observations; read-only): ``active`` (N,) frames that may enter the correction,
     ``singular_obs`` (N,) non-seed frames with observed |cos T| below the bound,
-    ``out_rows`` the rows (of the 2N stacked rows) of the frames that are not active and
-    ``n_active`` their count."""
+    ``out_rows`` their rows (of the 2N stacked rows), ``n_active`` the count of active
+    frames."""
 
     active: NDArray
     singular_obs: NDArray
@@ -40,7 +40,7 @@ def _observed_masks(obs: Observations, opt: ProcessorOptions) -> _Masks:
     if hit is None:
         singular_obs = ~obs.seed & (obs.cos_trunnion_obs < opt.min_cos_trunnion)
         active = ~obs.seed & ~singular_obs
-        out = np.flatnonzero(~active)
+        out = np.flatnonzero(singular_obs)
         active.flags.writeable = singular_obs.flags.writeable = False
         hit = obs._cache[key] = _Masks(active, singular_obs, np.concatenate([out, out + obs.n]),
                                        int(np.count_nonzero(active)),
@@ -49,13 +49,15 @@ def _observed_masks(obs: Observations, opt: ProcessorOptions) -> _Masks:
 
 
 def _pool(obs: Observations, ev: Evaluation, active: NDArray, opt: ProcessorOptions):
-    """(out_rows, n_pool): the rows (2N) of the frames outside the pool of usable active
-    frames at ``ev`` (inactive, or computed near the singularity), and the pool's size."""
+    """The rows (of the 2N) of the frames outside the pool of usable active frames at
+    ``ev`` (inactive, or computed near the singularity) that are not seeds, and the
+    pool's size in frames."""
     masks = _observed_masks(obs, opt)
     if active is masks.active and _min(ev.cos_trunnion) >= opt.min_cos_trunnion:
         return masks.out_rows, masks.n_active
-    out = np.flatnonzero(~(active & (ev.cos_trunnion >= opt.min_cos_trunnion)))
-    return np.concatenate([out, out + obs.n]), obs.n - out.size
+    out = np.flatnonzero(~(active & (ev.cos_trunnion >= opt.min_cos_trunnion)) & ~obs.seed)
+    n_pool = obs.n - out.size - obs._seed_rows.size // 2
+    return np.concatenate([out, out + obs.n]), n_pool
 
 
 def frame_classes(obs: Observations, ev: Evaluation, accepted: NDArray, opt: ProcessorOptions):
@@ -100,11 +102,18 @@ def _scale(obs: Observations, ev: Evaluation, active: NDArray, opt: ProcessorOpt
     gate widens only when the data show more noise than the weights declare, and
     contamination of any sign does not widen it (``z_rows``: :func:`_row_z`, if known)."""
     z = _row_z(ev, residual) if z_rows is None else z_rows
-    # the rows of frames outside the pool are set to +inf, which the scale leaves out
     out_rows, n_pool = _pool(obs, ev, active, opt)
     z2 = z * z
-    z2[out_rows] = np.inf
-    return max(1.0, scale_of_squares(z2, 2 * n_pool))
+    if not _max(z2) < math.inf:
+        # some z² beyond the float range (absurd weights): the scale of the finite ones
+        keep = np.ones(obs.n, dtype=bool)
+        keep[out_rows[:out_rows.size // 2]] = False
+        keep &= ~obs.seed
+        return max(1.0, robust_scale(z[np.concatenate([keep, keep])]))
+    # the rows of the frames outside the pool count as left-out zeros (the seeds' z is
+    # zero already: σ = ∞)
+    z2[out_rows] = 0.0
+    return max(1.0, scale_of_squares(z2, z2.size - 2 * n_pool))
 
 
 def robust_start(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: Evaluation,

@@ -96,18 +96,20 @@ def robust_scale(z: NDArray) -> float:
     # infinite one may be an overflow, so the mask decides)
     if not math.isfinite(float(z2.sum())):
         z2 = z2[np.isfinite(z2)]
-    return scale_of_squares(z2, z2.size)
+    return scale_of_squares(z2)
 
 
-def scale_of_squares(z2: NDArray, m: int) -> float:
-    """:func:`robust_scale` from the squares z² (1-D, any order) of which exactly ``m`` are
-    finite and the others +inf (rows left out, which no step below can count); ``z2``
-    is not modified."""
+def scale_of_squares(z2: NDArray, n_left_out: int = 0) -> float:
+    """:func:`robust_scale` from finite squares z² (1-D, any order), of which
+    ``n_left_out`` are zeros standing for rows left out of the sample (they are the
+    smallest values, and inside every cut: they are taken off the index of the h-th
+    smallest and off every count, and add nothing to a sum); ``z2`` is not modified."""
+    m = z2.size - n_left_out
     if m < 4:
         return 1.0
     h = (m + 1) // 2
     # s₀² = mean of the h smallest z² / c(h/m)
-    s2 = float(np.partition(z2, h - 1)[:h].sum()) / h / _lts_factor(m)
+    s2 = float(np.partition(z2, h - 1 + n_left_out)[:h + n_left_out].sum()) / h / _lts_factor(m)
     cut2 = _REWEIGHT_CUT * _REWEIGHT_CUT
     k_last = -1
     for _ in range(3):
@@ -115,12 +117,12 @@ def scale_of_squares(z2: NDArray, m: int) -> float:
             return 1.0
         # s² = mean z² of the rows with |z| ≤ 2.5 s, over the truncated-normal factor
         inside = z2 <= cut2 * s2
-        k = int(np.count_nonzero(inside))
+        k = int(np.count_nonzero(inside)) - n_left_out
         # the sets |z| ≤ 2.5 s are nested in s: the same count is the same rows, and s²
         # would come out unchanged (a fixed point)
         if k < h // 2 or k == k_last:
             break
-        s2 = float(z2.sum(where=inside)) / k / _C_REWEIGHT
+        s2 = float(np.dot(z2, inside)) / k / _C_REWEIGHT
         k_last = k
     return math.sqrt(s2) if s2 > 0 else 1.0
 
