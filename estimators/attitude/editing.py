@@ -85,8 +85,12 @@ def _edit(obs: Observations, ev: Evaluation, active: NDArray, opt: ProcessorOpti
     z = np.maximum(z_rows[:n], z_rows[n:])
     # s ≥ 1, so no frame within edit_sigma is ever rejected: when none is beyond it (the
     # largest z of all frames tells), every active frame is accepted
-    if _max(z) <= opt.edit_sigma or not (active & (z > opt.edit_sigma)).any():
+    if _max(z) <= opt.edit_sigma:
         return active
+    masks = _observed_masks(obs, opt)
+    if not (active is masks.active and masks.n_singular_obs == 0) and \
+            not (active & (z > opt.edit_sigma)).any():
+        return active               # only frames that are not active are beyond the gate
     return active & (z <= opt.edit_sigma * _scale(obs, ev, active, opt, z_rows=z_rows))
 
 

@@ -344,7 +344,9 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
         # and e1 = (c3 c2, −s3 c2, s2), e2 = (s3, c3, 0), e3 = (0, 0, 1):  A = E V.
         # (XY = cX cY and ZY = cZ cY since c² = 1; rows 0 and 2 of V are written as
         # pairs: (cX, cZ) q on the shaft rows, (−cZ, cX)/ρ on the trunnion rows)
-        V = obs._V_template.copy()
+        # V[1] = (−1 on shaft rows, 0 on trunnion rows); rows 0 and 2 are written below
+        V = np.empty((3, 2 * n))
+        V[1] = obs._V_template[1]
         inv = np.maximum(rxz, 1e-300)
         np.divide(1.0, inv, out=inv)
         q = cY * inv
