@@ -15,7 +15,12 @@ scipy's tolerances are tightened (1e-12) so that it reaches the processor's solu
 1e-9 rad; the default tolerances are timed too.  The whole ``estimate_attitude`` call
 (interpolation, LOS, start, solve, error budget, fit test) is timed as well.  Times are
 the best single call of 301 interleaved rounds (least disturbed by other load); ratios
-come from one process.
+come from one process.  Each round runs the functions in a new random order (a fixed
+seed): a call that follows one working on other arrays starts with colder caches, and in
+a fixed order the same function would always pay that (measured: our solve right after
+the whole ``estimate_attitude`` call took 20 % longer than right after another solve,
+and scipy's two 'lm' runs, which make the same number of residual calls, differed by
+25 %).  Every solver is timed under the same conditions either way.
 
 Steady speed: the same pass sampled 10× as densely (6000 frames) must cost no more per
 frame than 600 frames — no O(N) step goes through a multi-threaded BLAS call, which on a
@@ -26,6 +31,7 @@ Run:  python benchmarks/bench_attitude.py
 
 from __future__ import annotations
 
+import random
 import sys
 import time
 from pathlib import Path
@@ -47,16 +53,21 @@ def best_times(fns: dict, rounds: int = 301) -> dict:
 
     Each round times every function once, so a change of load on the machine hits all of
     them alike; the minimum over the rounds is the least disturbed (as timeit advises).
-    One call per sample (each is well above the timer's resolution): on a loaded machine a
-    sample of a few hundred microseconds often runs undisturbed, a batch of 30 ms rarely.
+    The order is shuffled every round (seeded), so that no function always runs after the
+    same other one.  One call per sample (each is well above the timer's resolution): on
+    a loaded machine a sample of a few hundred microseconds often runs undisturbed, a
+    batch of 30 ms rarely.
     """
     for fn in fns.values():
         fn()
     best = {name: float("inf") for name in fns}
+    order = list(fns)
+    rng = random.Random(301)
     for _ in range(rounds):
-        for name, fn in fns.items():
+        rng.shuffle(order)
+        for name in order:
             t0 = time.perf_counter()
-            fn()
+            fns[name]()
             best[name] = min(best[name], time.perf_counter() - t0)
     return best
 

@@ -15,7 +15,8 @@ makes clean frames look bad, and a scale estimated around it opens the gate.  So
 * **Scale** (:func:`robust_scale`) — of the normalised row residuals: the LTS scale of
   the smaller half, s₀² = mean(z² of the ⌈m/2⌉ smallest |z|) / c(½), then re-weighted
   three times on the rows with |z| ≤ 2.5 s (s² = mean z² / c₂.₅, the consistency factors of
-  a normal truncated at those points).  Gross errors beyond the cut leave no trace: with
+  a normal truncated at those points; fewer when the rows within the cut stop changing,
+  a fixed point).  Gross errors beyond the cut leave no trace: with
   honest weights s ≈ 1 whatever the sign, size or clustering of up to half the frames.
 
 Breakdown: LTS tolerates n − h arbitrarily wrong frames (just under half) *provided one
