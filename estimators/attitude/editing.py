@@ -85,13 +85,15 @@ def _edit(obs: Observations, ev: Evaluation, active: NDArray, opt: ProcessorOpti
     z = np.maximum(z_rows[:n], z_rows[n:])
     # s ≥ 1, so no frame within edit_sigma is ever rejected: when none is beyond it (the
     # largest z of all frames tells), every active frame is accepted
-    if _max(z) <= opt.edit_sigma:
+    z_max = _max(z)
+    if z_max <= opt.edit_sigma:
         return active
     masks = _observed_masks(obs, opt)
     if not (active is masks.active and masks.n_singular_obs == 0) and \
             not (active & (z > opt.edit_sigma)).any():
         return active               # only frames that are not active are beyond the gate
-    return active & (z <= opt.edit_sigma * _scale(obs, ev, active, opt, z_rows=z_rows))
+    return active & (z <= opt.edit_sigma * _scale(obs, ev, active, opt, z_rows=z_rows,
+                                                  z_max=z_max))
 
 
 def _row_z(ev: Evaluation, residual: NDArray | None = None) -> NDArray:
@@ -101,21 +103,23 @@ def _row_z(ev: Evaluation, residual: NDArray | None = None) -> NDArray:
 
 
 def _scale(obs: Observations, ev: Evaluation, active: NDArray, opt: ProcessorOptions,
-           residual: NDArray | None = None, z_rows: NDArray | None = None) -> float:
+           residual: NDArray | None = None, z_rows: NDArray | None = None,
+           z_max: float | None = None) -> float:
     """max(1, robust scale) of the normalised residuals of the usable active rows: the
     gate widens only when the data show more noise than the weights declare, and
-    contamination of any sign does not widen it (``z_rows``: :func:`_row_z`, if known)."""
+    contamination of any sign does not widen it (``z_rows``: :func:`_row_z`, and
+    ``z_max`` its largest value, if known)."""
     z = _row_z(ev, residual) if z_rows is None else z_rows
     out_rows, n_pool = _pool(obs, ev, active, opt)
-    z2 = z * z
-    if not _max(z2) < math.inf:
-        # some z² beyond the float range (absurd weights): the scale of the finite ones
+    if not (z_max if z_max is not None else _max(z)) < 1e150:
+        # z² may be beyond the float range (absurd weights): the scale of the finite ones
         keep = np.ones(obs.n, dtype=bool)
         keep[out_rows[:out_rows.size // 2]] = False
         keep &= ~obs.seed
         return max(1.0, robust_scale(z[np.concatenate([keep, keep])]))
     # the rows of the frames outside the pool count as left-out zeros (the seeds' z is
     # zero already: σ = ∞)
+    z2 = z * z
     z2[out_rows] = 0.0
     return max(1.0, scale_of_squares(z2, z2.size - 2 * n_pool))
 

@@ -319,9 +319,9 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
     cX, cY, cZ = cu
     c = obs.branch
     # ρ² = X² + Z²,  ρ = √(X² + Z²)
-    r2 = cX * cX
-    r2 += cZ * cZ
-    rxz = np.sqrt(r2)
+    xz2 = cu[::2] * cu[::2]
+    rxz = np.add(xz2[0], xz2[1], out=xz2[0])
+    np.sqrt(rxz, out=rxz)
     # S = atan2(cX, cZ), T = atan2(−Y, c ρ)
     ST = np.empty((2, n))
     np.arctan2(cX, cZ, out=ST[0])
@@ -342,17 +342,17 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
         # ∂y/∂α_j = e_j · (∇y_B × u_B) with
         #   ∇S × u = (XY/ρ², −1, ZY/ρ²),   ∇T × u = c (−Z, 0, X)/ρ      (ρ² = X² + Z²)
         # and e1 = (c3 c2, −s3 c2, s2), e2 = (s3, c3, 0), e3 = (0, 0, 1):  A = E V.
-        # (XY = cX cY and ZY = cZ cY since c² = 1; rows 0 and 2 of V are written as
-        # pairs: (cX, cZ) q on the shaft rows, (−cZ, cX)/ρ on the trunnion rows)
-        # V[1] = (−1 on shaft rows, 0 on trunnion rows); rows 0 and 2 are written below
+        # (XY = cX cY and ZY = cZ cY since c² = 1.)  Rows 0 and 2 of V are written as
+        # pairs from c u_B/ρ = (sin S, t, cos S), t = cY/ρ: (sin S, cos S) t on the shaft
+        # rows, (−cos S, sin S) on the trunnion rows; V[1] = (−1 on shaft rows, 0 on
+        # trunnion rows).
         V = np.empty((3, 2 * n))
         V[1] = obs._V_template[1]
         inv = np.maximum(rxz, 1e-300)
         np.divide(1.0, inv, out=inv)
-        q = cY * inv
-        q *= inv
-        np.multiply(cu[::2], q, out=V[::2, :n])
-        np.multiply(cu[::-2], _SIGNS * inv, out=V[::2, n:])
+        u = cu * inv
+        np.multiply(u[::2], u[1], out=V[::2, :n])
+        np.multiply(u[2::-2], _SIGNS, out=V[::2, n:])
         if small:
             np.matmul(CE[1], V, out=AR[:3])
         else:
@@ -376,7 +376,8 @@ def evaluate(obs: Observations, alpha: NDArray, weights: WeightModel | None = No
     d = sigma[1:]
     np.subtract(D[1:], D[:-1], out=d)
     np.abs(d, out=d)
-    np.minimum(d, _TWO_PI - d, out=d)
+    if _max(d) > math.pi:                      # (min(|Δ|, 2π − |Δ|) is |Δ| up to π)
+        np.minimum(d, _TWO_PI - d, out=d)
     d *= rate1
     d += floor1
     # the first frame of each batch only seeds the differences

@@ -166,11 +166,16 @@ def _gauss_newton(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: 
     history = []
     zero = np.zeros(3)
     previous = math.inf  # size of the previous full Gauss–Newton correction
-    n_accepted = int(np.count_nonzero(accepted))
     n = accepted.size
-    accepted2 = np.empty(2 * n)      # the accepted set on both rows, as weights' factor
-    accepted2[:n] = accepted
-    accepted2[n:] = accepted
+    masks = _observed_masks(obs, opt)
+    if accepted is masks.active and masks.n_singular_obs == 0:
+        # every frame but the seeds, whose weight is zero already: w̃ as evaluated
+        n_accepted, accepted2 = masks.n_active, None
+    else:
+        n_accepted = int(np.count_nonzero(accepted))
+        accepted2 = np.empty(2 * n)      # the accepted set on both rows, as weights' factor
+        accepted2[:n] = accepted
+        accepted2[n:] = accepted
     all_free = len(free) == 3
     min_cos = opt.min_cos_trunnion
     small = 2 * n <= CHUNK
@@ -178,7 +183,7 @@ def _gauss_newton(obs: Observations, weights: WeightModel, alpha0: NDArray, ev: 
         if _min(ev.cos_trunnion) >= min_cos:
             n_usable = n_accepted            # no computed angle near the singularity
             # W_S = C1/σ_S², W_T = C2/σ_T², from the computed angles at this iterate
-            w = ev.w * accepted2
+            w = ev.w if accepted2 is None else ev.w * accepted2
         else:
             usable = accepted & (ev.cos_trunnion >= min_cos)
             n_usable = int(np.count_nonzero(usable))

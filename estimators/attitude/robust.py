@@ -41,7 +41,7 @@ from ..conventions.radar import los_from_angles
 from ..conventions.rotations import R2, R3, C_BL_from_alpha, alpha_from_C_BL, wrap_pi
 from .linalg3 import solve_small
 from .model import Evaluation, Observations, WeightModel, evaluate
-from .sums import gram
+from .sums import dot, gram
 
 __all__ = ["robust_scale", "scale_of_squares", "lts_start", "frame_z", "N_PAIRS"]
 
@@ -123,7 +123,7 @@ def scale_of_squares(z2: NDArray, n_left_out: int = 0) -> float:
         # would come out unchanged (a fixed point)
         if k < h // 2 or k == k_last:
             break
-        s2 = float(np.dot(z2, inside)) / k / _C_REWEIGHT
+        s2 = dot(z2, inside) / k / _C_REWEIGHT       # (on the calling thread: sums.dot)
         k_last = k
     return math.sqrt(s2) if s2 > 0 else 1.0
 
