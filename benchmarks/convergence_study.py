@@ -4,16 +4,19 @@ For every scenario given (default: every shipped scenario) and N terrain seeds e
 touchdown is simulated at ``physics.timestep_s`` and at half of it; the settled attitudes
 are compared (rotation angle between them, and per α component).  A case whose difference
 exceeds the tolerance (0.01°) is then tested for chaos: at the default step the descent
-state is perturbed by ±1e-4 m/s in the descent rate (2 runs); if the perturbed attitudes
-spread as much as the timestep changed it (the timestep difference is within 3× that
-spread), the case is "chaotic" (sensitive to its start, not to the integration) and its
-spread is reported; otherwise "not converged".
+state is perturbed by ±1e-4 m/s in the descent rate and by ±1 mm in the start position
+(east), four runs, far below anything a descent is known to; if the perturbed attitudes
+spread as much as the timestep changed it (the timestep difference is within 3× their
+largest departure), the case is "chaotic" (sensitive to its start, not to the
+integration) and its spread is reported; otherwise "not converged".  Such a case is also
+settled at a quarter of the step (``diff_quarter_deg``, half against quarter step): a
+difference that does not shrink as the step is halved again is no discretisation error.
 
     python benchmarks/convergence_study.py [--seeds 20] [--scenarios a,b] [--jobs 2]
         [--out docs/convergence.json] [--markdown]
 
-Each case settles twice (default and half step; twice more when it differs by more than
-the tolerance); one case takes about 30 s of one core.
+Each case settles twice (default and half step; five times more when it differs by more
+than the tolerance); a converged case takes about 10 s of one core.
 """
 
 from __future__ import annotations
@@ -31,9 +34,11 @@ import numpy as np
 
 TOLERANCE_DEG = 0.01
 PERTURB_M_S = 1e-4
+PERTURB_M = 1e-3
 
 
-def _settle(name: str, seed: int, timestep: float | None, dv: float = 0.0):
+def _settle(name: str, seed: int, timestep: float | None, dv: float = 0.0,
+            de: float = 0.0):
     """Settled α (deg), C_BL, settle time and wall time of one case."""
     from lmatt_sim.scenario.file import load_scenario
     from lmatt_sim.surface.simulate import STREAMS, _site, build_lander
@@ -47,8 +52,9 @@ def _settle(name: str, seed: int, timestep: float | None, dv: float = 0.0):
     site = _site(sc)
     lander = build_lander(sc, terrain, site)
     state = sc.lander.to_spec()
-    if dv:
-        state = replace(state, vertical_speed_m_s=state.vertical_speed_m_s + dv)
+    if dv or de:
+        state = replace(state, vertical_speed_m_s=state.vertical_speed_m_s + dv,
+                        east_m=state.east_m + de)
     lander.start(state)
     w = time.perf_counter()
     st = lander.touch_down(sc.settling.to_spec())
@@ -79,14 +85,21 @@ def study_case(args) -> dict:
     if diff <= TOLERANCE_DEG:
         out["status"] = "converged"
         return out
-    spreads = []
-    for dv in (-PERTURB_M_S, PERTURB_M_S):
+    spreads, failed = [], 0
+    for dv, de in ((-PERTURB_M_S, 0.0), (PERTURB_M_S, 0.0), (0.0, -PERTURB_M), (0.0, PERTURB_M)):
         try:
-            _, Cp, *_ = _settle(name, seed, dt, dv)
+            _, Cp, *_ = _settle(name, seed, dt, dv, de)
             spreads.append(_angle_deg(C0, Cp))
-        except Exception:
-            spreads.append(math.inf)
-    spread = float(np.max(spreads))
+        except Exception:               # a perturbed start that fails is no evidence of chaos
+            failed += 1
+    spread = float(np.max(spreads)) if spreads else 0.0
+    out["perturbed_failed"] = failed
+    try:
+        _, C2, *_ = _settle(name, seed, 0.25 * dt)
+        out["diff_quarter_deg"] = _angle_deg(C1, C2)
+    except Exception as exc:
+        out["diff_quarter_deg"] = None
+        out["quarter_error"] = f"{type(exc).__name__}: {exc}"
     out.update(spread_deg=spread, status="chaotic" if diff <= 3.0 * spread else "not converged")
     return out
 
@@ -99,8 +112,8 @@ def shipped_scenarios() -> list[str]:
 def markdown(rows: list[dict]) -> str:
     """The study as a table per scenario: cases, converged, chaotic (max spread), not
     converged, failed; largest and median difference."""
-    lines = ["| scenario | timestep | cases | converged (≤ 0.01°) | chaotic (spread) | not converged | failed | median Δ | max Δ (converged) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| scenario | timestep | cases | converged (≤ 0.01°) | chaotic (spread) | not converged | failed | median Δ | max Δ (converged) | median Δ(½, ¼) / Δ, not converged |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for name in sorted({r["scenario"] for r in rows}):
         rs = [r for r in rows if r["scenario"] == name]
         ok = [r for r in rs if r["status"] == "converged"]
@@ -111,8 +124,16 @@ def markdown(rows: list[dict]) -> str:
         sp = f"{len(ch)} ({max(r['spread_deg'] for r in ch):.3f}°)" if ch else "0"
         lines.append(f"| {name} | {1e3 * rs[0]['timestep_s']:g} ms | {len(rs)} | {len(ok)} | {sp} | "
                      f"{len(nc)} | {len(fl)} | {np.median(diffs):.4f}° | "
-                     f"{max([r['diff_deg'] for r in ok], default=float('nan')):.4f}° |")
+                     f"{max([r['diff_deg'] for r in ok], default=float('nan')):.4f}° | "
+                     f"{_quarter_ratio(nc)} |")
     return "\n".join(lines)
+
+
+def _quarter_ratio(rows: list[dict]) -> str:
+    """Median over ``rows`` of Δ(half, quarter step) / Δ(default, half step): near 0.5 or
+    below, a discretisation error shrinking with the step; near 1 or above, none."""
+    q = [r["diff_quarter_deg"] / r["diff_deg"] for r in rows if r.get("diff_quarter_deg") is not None]
+    return f"{np.median(q):.2f}" if q else "–"
 
 
 def main(argv=None) -> int:
