@@ -8,15 +8,16 @@ state is perturbed by ±1e-4 m/s in the descent rate and by ±1 mm in the start 
 (east), four runs, far below anything a descent is known to; if the perturbed attitudes
 spread as much as the timestep changed it (the timestep difference is within 3× their
 largest departure), the case is "chaotic" (sensitive to its start, not to the
-integration) and its spread is reported; otherwise "not converged".  Such a case is also
-settled at a quarter of the step (``diff_quarter_deg``, half against quarter step): a
-difference that does not shrink as the step is halved again is no discretisation error.
+integration) and its spread is reported; otherwise "not converged", and settled at a
+quarter of the step too (``diff_quarter_deg``, half against quarter step): a difference
+that does not shrink as the step is halved again is no discretisation error.
 
     python benchmarks/convergence_study.py [--seeds 20] [--scenarios a,b] [--jobs 2]
         [--out docs/convergence.json] [--markdown]
 
-Each case settles twice (default and half step; five times more when it differs by more
-than the tolerance); a converged case takes about 10 s of one core.
+Each case settles twice (default and half step), four times more when it differs by more
+than the tolerance, and once at the quarter step when not converged; a converged case
+takes about 10 s of one core.
 """
 
 from __future__ import annotations
@@ -94,13 +95,14 @@ def study_case(args) -> dict:
             failed += 1
     spread = float(np.max(spreads)) if spreads else 0.0
     out["perturbed_failed"] = failed
-    try:
-        _, C2, *_ = _settle(name, seed, 0.25 * dt)
-        out["diff_quarter_deg"] = _angle_deg(C1, C2)
-    except Exception as exc:
-        out["diff_quarter_deg"] = None
-        out["quarter_error"] = f"{type(exc).__name__}: {exc}"
     out.update(spread_deg=spread, status="chaotic" if diff <= 3.0 * spread else "not converged")
+    if out["status"] == "not converged":
+        try:
+            _, C2, *_ = _settle(name, seed, 0.25 * dt)
+            out["diff_quarter_deg"] = _angle_deg(C1, C2)
+        except Exception as exc:
+            out["diff_quarter_deg"] = None
+            out["quarter_error"] = f"{type(exc).__name__}: {exc}"
     return out
 
 

@@ -65,13 +65,15 @@ def test_start_sensitivity_as_large_as_the_step_change_is_chaotic(study, monkeyp
     row = run(study, monkeypatch, out)
     assert row["status"] == "chaotic"
     assert row["spread_deg"] == pytest.approx(0.1, abs=1e-6)
-    assert row["diff_quarter_deg"] == pytest.approx(0.15, abs=1e-6)
+    assert "diff_quarter_deg" not in row            # the quarter step only where not converged
 
 
 def test_a_step_change_far_beyond_the_start_sensitivity_is_not_converged(study, monkeypatch):
     out = {(1.0, 0.0, 0.0): rot(0.0), (0.5, 0.0, 0.0): rot(0.2), (0.25, 0.0, 0.0): rot(0.19)}
     out.update(perturbed(study, {"v-": rot(0.01), "v+": rot(0.02), "e-": rot(0.03), "e+": rot(0.01)}))
-    assert run(study, monkeypatch, out)["status"] == "not converged"
+    row = run(study, monkeypatch, out)
+    assert row["status"] == "not converged"
+    assert row["diff_quarter_deg"] == pytest.approx(0.01, abs=1e-6)
 
 
 def test_perturbed_starts_that_fail_are_no_evidence_of_chaos(study, monkeypatch):
