@@ -262,3 +262,25 @@ def test_reporting_libraries_load_only_for_their_outputs(tmp_path):
     assert (tmp_path / "b" / "recording.rrd").stat().st_size > 0
     assert (tmp_path / "b" / "figures" / "RR1" / "residuals.png").stat().st_size > 0
     assert (tmp_path / "a" / "report.html").is_file() and not (tmp_path / "a" / "recording.rrd").exists()
+
+
+def test_a_run_into_an_earlier_runs_directory_leaves_none_of_its_outputs(nominal_run, tmp_path):
+    """`--no-rerun --no-figures` into a directory with a full run: the earlier recording and
+    figures go (they would belong to another result.json), files of the user's stay."""
+    run, first = nominal_run
+    out = tmp_path / "again"
+    write_run(run, out)
+    assert (out / "recording.rrd").exists() and list((out / "figures").rglob("*.png"))
+    (out / "notes.txt").write_text("mine")
+    (out / "figures" / "sketch.txt").write_text("mine too")
+    again = write_run(run, out, record=False, figures=False)
+    assert not (out / "recording.rrd").exists()
+    assert not list((out / "figures").rglob("*.png"))
+    assert (out / "notes.txt").read_text() == "mine"
+    assert (out / "figures" / "sketch.txt").read_text() == "mine too"
+    assert set(again.files) == {"telemetry.json", "result.json", "report.html", "timings.json"}
+    assert all(p.exists() for p in again.files.values())
+    # and the full run again puts every figure back
+    full = write_run(run, out)
+    assert all(p.exists() for p in full.files.values())
+    assert {p.name for p in (out / "figures").rglob("*.png")} >= {"touchdown.png", "residuals.png"}

@@ -16,7 +16,10 @@
   this module writes), and the time the figures and the recording took within it.
 
 Outputs are written into a staging directory beside ``out_dir`` and moved into place only
-when the run is complete, so a failed run leaves no partial output behind.  matplotlib and
+when the run is complete, so a failed run leaves no partial output behind.  A run into the
+directory of an earlier one then removes the earlier run's recording and figures that it
+did not write itself (``--no-rerun``, ``--no-figures``, an estimate of another name), so
+that no file in the directory is older than ``result.json``; nothing else is touched.  matplotlib and
 rerun are imported only when figures or the recording are asked for.
 """
 
@@ -72,6 +75,7 @@ def write_run(run: RunResult, out_dir: str | os.PathLike, *, record: bool = True
         write_text_atomic(stage / "timings.json", json.dumps(timings, indent=2) + "\n")
         files["timings.json"] = stage / "timings.json"
         placed = _place(stage, out, files)
+        _remove_stale(out, placed)
     finally:
         shutil.rmtree(stage, ignore_errors=True)
         if placed is None and made:
@@ -152,3 +156,23 @@ def _place(stage: Path, out: Path, files: dict[str, Path]) -> dict[str, Path]:
         os.replace(path, target)
         placed[rel] = target
     return placed
+
+
+def _remove_stale(out: Path, placed: dict[str, Path]) -> None:
+    """Remove the recording and the figures in ``out`` that this run did not write (left by
+    an earlier run into the same directory), and figure directories left empty."""
+    keep = {p.resolve() for p in placed.values()}
+    stale = [out / "recording.rrd"] if (out / "recording.rrd").exists() else []
+    figures = out / "figures"
+    if figures.is_dir():
+        stale += list(figures.rglob("*.png"))
+    for path in stale:
+        if path.resolve() not in keep:
+            with contextlib.suppress(OSError):
+                path.unlink()
+    if figures.is_dir():
+        for d in sorted((p for p in figures.rglob("*") if p.is_dir()), key=lambda p: -len(p.parts)):
+            with contextlib.suppress(OSError):
+                d.rmdir()                # only if empty
+        with contextlib.suppress(OSError):
+            figures.rmdir()
