@@ -1,0 +1,153 @@
+"""How the settled truth's timestep sensitivity depends on the secondary struts' damping.
+
+The convergence study (``convergence_study.py``) finds cases whose settled attitude at
+the default step and at half of it differ by more than 0.01°.  This study lands the same
+cases with the secondary struts' viscous damping (``secondary_<leg>_<side>`` tendons,
+500 N s/m as shipped) set to other values, at both steps, and prints the difference per
+case and damping:
+
+    python benchmarks/gear_damping_study.py [--damping 500,5000,15000]
+        [--frictionloss 0] [--cases crater_rim:0,nominal:6,...] [--jobs 2] [--out rows.json]
+
+The damping (and, with ``--frictionloss``, a Coulomb friction in the same tendons, N) is
+changed in the compiled model (``mjModel.tendon_damping``, ``tendon_frictionloss``) before
+the descent starts; nothing else differs from ``lmatt run``.  Default cases: the hardest of
+the convergence study (seeds 0–19), where the two steps differed most, and three that
+converged.  The case ``rock:0`` is the construction of
+``tests/test_lander.py::test_a_footpad_comes_to_rest_on_a_rock`` (a flat patch, a 1.2 m
+rock 0.25 m high under the forward footpad, an aligned drop at 0.5 m/s).  docs/lander.md ("Convergence") gives the measured table and what it means.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+DEFAULT_CASES = ("rock:0,crater_rim:0,boulder_field:2,nominal:6,gravity_mode:8,degraded_ags:10,"
+                 "two_passes_settling:12,degraded_ags:15,boulder_field:16,degraded_ags:16,"
+                 "crater_rim:2,nominal:13,crater_rim:3,boulder_field:3,nominal:3,"
+                 "two_passes_settling:4,nominal:0,gravity_mode:0,crater_rim:5")
+
+
+def settle(name: str, seed: int, timestep_s: float, damping_n_s_m: float,
+           frictionloss_n: float = 0.0):
+    """Settled C_BL and settle time of scenario ``name`` on terrain seed ``seed``."""
+    if name == "rock":
+        return _rock(timestep_s, damping_n_s_m, frictionloss_n)
+    from lmatt_sim.scenario.file import load_scenario
+    from lmatt_sim.surface.simulate import STREAMS, _site, build_lander
+    from lmatt_sim.surface.terrain import generate_terrain
+
+    sc = load_scenario(name)
+    sc = sc.model_copy(update={"physics": sc.physics.model_copy(update={"timestep_s": timestep_s})})
+    rng = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(len(STREAMS))]
+    terrain = generate_terrain(sc.terrain.to_spec(), rng[0])
+    lander = build_lander(sc, terrain, _site(sc))
+    ids = lander.vehicle.secondary.ravel()
+    lander.model.tendon_damping[ids] = damping_n_s_m
+    lander.model.tendon_frictionloss[ids] = frictionloss_n
+    lander.start(sc.lander.to_spec())
+    st = lander.touch_down(sc.settling.to_spec())
+    return st.C_BL, st.touchdown.settle_time_s
+
+
+def _rock(timestep_s: float, damping_n_s_m: float, frictionloss_n: float):
+    """The footpad-on-a-rock test's landing (see the module docstring)."""
+    from estimators.conventions import R_MOON_M
+    from lmatt_sim.surface import DescentState, Lander, SettleCriteria
+    from lmatt_sim.surface.craters import CraterSpec
+    from lmatt_sim.surface.relief import ReliefSpec
+    from lmatt_sim.surface.rocks import RockSpec
+    from lmatt_sim.surface.scene import PhysicsSpec, build_scene
+    from lmatt_sim.surface.site import LandingSite
+    from lmatt_sim.surface.terrain import Terrain, TerrainSpec, generate_terrain
+
+    site = LandingSite(math.radians(0.674), math.radians(23.473), R_MOON_M - 1.9e3)
+    flat = TerrainSpec(size_m=16.0, craters=CraterSpec(coefficient_per_m2=0.0),
+                       rocks=RockSpec(coefficient_per_100m2=0.0), relief=ReliefSpec(deviation_1m_m=0.0))
+    t0 = generate_terrain(flat, np.random.default_rng(0))
+    terrain = Terrain(t0.heights_m, t0.cell_m, (), np.array([[4.242, 0.0, 1.2, 1.2, 0.25, 0.0]]))
+    lander = Lander(build_scene(terrain, gravity_m_s2=site.gravity_m_s2, rock_radius_m=6.0,
+                                physics=PhysicsSpec(timestep_s=timestep_s)), site)
+    ids = lander.vehicle.secondary.ravel()
+    lander.model.tendon_damping[ids] = damping_n_s_m
+    lander.model.tendon_frictionloss[ids] = frictionloss_n
+    lander.start(DescentState(mode="aligned_drop", drop_height_m=0.02, vertical_speed_m_s=0.5,
+                              horizontal_speed_m_s=0.05, horizontal_azimuth_rad=math.radians(70.0),
+                              heading_rad=math.radians(90.0)))
+    st = lander.touch_down(SettleCriteria(max_time_s=40.0))
+    return st.C_BL, st.touchdown.settle_time_s
+
+
+def _angle_deg(A, B) -> float:
+    c = (np.trace(A.T @ B) - 1.0) / 2.0
+    return math.degrees(math.acos(max(-1.0, min(1.0, c))))
+
+
+def study_case(args) -> dict:
+    name, seed, c, fl = args
+    from lmatt_sim.scenario.file import load_scenario
+    dt = 0.0005 if name == "rock" else load_scenario(name).physics.timestep_s
+    row = {"scenario": name, "seed": seed, "damping_n_s_m": c, "frictionloss_n": fl}
+    try:
+        C0, t0 = settle(name, seed, dt, c, fl)
+        C1, _ = settle(name, seed, 0.5 * dt, c, fl)
+    except Exception as exc:            # a case that does not settle is reported
+        row["error"] = f"{type(exc).__name__}: {exc}"
+        return row
+    row.update(diff_deg=_angle_deg(C0, C1), settle_time_s=t0)
+    return row
+
+
+def table(rows: list[dict], dampings: list[float]) -> str:
+    head = "| case | " + " | ".join(f"{c:g} N s/m" for c in dampings) + " |"
+    lines = [head, "|---" * (len(dampings) + 1) + "|"]
+    cases = sorted({(r["scenario"], r["seed"]) for r in rows}, key=lambda k: (k[0], k[1]))
+    for name, seed in cases:
+        cells = []
+        for c in dampings:
+            r = next(r for r in rows if (r["scenario"], r["seed"], r["damping_n_s_m"]) == (name, seed, c))
+            cells.append("did not settle" if "error" in r else f"{r['diff_deg']:.4f}°")
+        lines.append(f"| {name} {seed} | " + " | ".join(cells) + " |")
+    med = []
+    for c in dampings:
+        d = [r["diff_deg"] for r in rows if r["damping_n_s_m"] == c and "diff_deg" in r]
+        ok = sum(x <= 0.01 for x in d)
+        failed = sum(1 for r in rows if r["damping_n_s_m"] == c and "error" in r)
+        med.append((f"median {np.median(d):.4f}°, " if d else "") + f"{ok} ≤ 0.01°, {failed} did not settle")
+    lines.append("| all | " + " | ".join(med) + " |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--damping", default="500,5000,15000", help="N s/m, comma-separated")
+    ap.add_argument("--frictionloss", type=float, default=0.0,
+                    help="Coulomb friction in the secondary struts, N (0 as shipped)")
+    ap.add_argument("--cases", default=DEFAULT_CASES, help="scenario:seed, comma-separated")
+    ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1))
+    ap.add_argument("--out", default=None, help="write the rows as JSON")
+    a = ap.parse_args(argv)
+    dampings = [float(x) for x in a.damping.split(",")]
+    cases = [(c.split(":")[0], int(c.split(":")[1])) for c in a.cases.split(",")]
+    jobs = [(n, s, c, a.frictionloss) for n, s in cases for c in dampings]
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=a.jobs) as pool:
+        rows = list(pool.map(study_case, jobs))
+    if a.out:
+        from lmatt_sim.io.files import write_text_atomic
+        write_text_atomic(a.out, json.dumps(rows, indent=1) + "\n")
+    print(table(rows, dampings))
+    print(f"# {len(rows)} rows in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
