@@ -7,6 +7,9 @@ wheels) runs a product on the calling thread when m·n·k ≤ 65536 · 4
 (``GEMM_MULTITHREAD_THRESHOLD``), and a dot product when n ≤ 10000; so the sums here go
 through BLAS in column chunks of :data:`CHUNK` rows — 4 × 4 × 4096 = 65536, a quarter of
 the limit — and every call is single-threaded however many frames there are.
+:func:`products` and :func:`combine` do the same for other small shapes (a · b · rows ≤
+65536 per call); a matrix–vector shape, which BLAS runs as gemv (threaded from 9216
+elements), goes through ``einsum`` instead.
 """
 
 from __future__ import annotations
@@ -14,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["CHUNK", "gram", "dot", "rotate"]
+__all__ = ["CHUNK", "gram", "dot", "rotate", "products", "combine"]
 
 #: Rows per BLAS call.
 CHUNK = 4096
@@ -48,4 +51,38 @@ def rotate(C: NDArray, U: NDArray, out: NDArray | None = None) -> NDArray:
         out = np.empty((3, N))
     for k in range(0, N, CHUNK):
         np.matmul(C, U[:, k:k + CHUNK], out=out[:, k:k + CHUNK])
+    return out
+
+
+def _rows_per_call(a: int, b: int) -> int:
+    # a · b · rows ≤ 65536, a quarter of the single-thread limit (as :func:`gram`)
+    return max(1, 65536 // max(1, a * b))
+
+
+def products(X: NDArray, Y: NDArray) -> NDArray:
+    """X @ Yᵀ, (a, b), for X (a, K) and Y (b, K) of any small a, b: in chunks of K."""
+    a, K = X.shape
+    if a == 1 or Y.shape[0] == 1:
+        # a matrix–vector product: BLAS would take gemv, threaded from 9216 elements
+        return np.einsum("ik,jk->ij", X, Y)
+    step = _rows_per_call(a, Y.shape[0])
+    if K <= step:
+        return X @ Y.T
+    G = X[:, :step] @ Y[:, :step].T
+    for k in range(step, K, step):
+        G += X[:, k:k + step] @ Y[:, k:k + step].T
+    return G
+
+
+def combine(X: NDArray, B: NDArray) -> NDArray:
+    """X @ B, (a, K), for X (a, b) of any small a, b and B (b, K): in chunks of K."""
+    K = B.shape[1]
+    if 1 in X.shape:
+        return np.einsum("ij,jk->ik", X, B)           # gemv or an outer product: no BLAS
+    step = _rows_per_call(*X.shape)
+    if K <= step:
+        return X @ B
+    out = np.empty((X.shape[0], K))
+    for k in range(0, K, step):
+        np.matmul(X, B[:, k:k + step], out=out[:, k:k + step])
     return out
