@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from .fit import FitTest, _reduction, explained_chi2, fit_test
+from .fit import FitTest, explained_chi2, fit_cost, fit_test
 from .tilt import TiltCheck
 
 __all__ = ["CAUSES", "fit_message", "tilt_message", "number", "fused_candidates"]
@@ -39,14 +39,14 @@ def _p(x: float) -> str:
     return f"{x:.2g}"
 
 
-def consider_candidates(r, w, A, N, cand: dict, n_extra_rows: int, scale: float) -> dict:
+def consider_candidates(r, w, A, cand: dict, n_extra_rows: int, scale: float) -> dict:
     """χ² left (true units) for each candidate H (RR rows, n_p) estimated freely, over RR
     rows followed by ``n_extra_rows`` other rows (zero in H)."""
     left = {}
     for name, H in cand.items():
         if n_extra_rows:
             H = np.vstack([H, np.zeros((n_extra_rows, H.shape[1]))])
-        left[name] = explained_chi2(r, w, A, N, H, scale)
+        left[name] = explained_chi2(r, w, A, H, scale)
     return left
 
 
@@ -57,9 +57,6 @@ def fused_candidates(ffit, H_all: dict, gravity: bool) -> dict:
     n_rr = int(np.count_nonzero(ffit.kinds == 0))
     R = ffit.r.size
     syst = ffit.systematics
-    An = ffit.J / ffit.d[:, None]          # unit-diagonal normal matrix: Ms = K⁻¹
-    Ms = np.linalg.inv(ffit.K)
-    J0 = float(np.einsum("k,k,k->", ffit.w, ffit.r, ffit.r))
     left = {}
     names = list(H_all) + (["gravity"] if gravity else [])
     for name in names:
@@ -75,8 +72,8 @@ def fused_candidates(ffit, H_all: dict, gravity: bool) -> dict:
         else:
             E = np.zeros((R, H_all[name].shape[1]))
             E[:n_rr] = H_all[name]
-        red = _reduction(ffit.r, ffit.w, An, Ms, E, np.zeros(E.shape[1]))
-        left[name] = max(J0 - red, 0.0) * ffit.G
+        with np.errstate(over="ignore"):
+            left[name] = fit_cost(ffit.r, ffit.w, ffit.J, E, np.zeros(E.shape[1])) * ffit.G
     return left
 
 

@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from .budget import ErrorBudget
 from .consider import consider_sensitivity
 from .diagnosis import consider_candidates, fused_candidates
-from .fit import _reduction
+from .fit import residual_chi2
 from .fused import FusedFit
 from .gravity_rows import gravity_angle_covariance
 from .model import Observations
@@ -103,15 +103,8 @@ def consider_estimate(obs: Observations, sol: Solution, systematics: Systematics
     r = ev.residual
     n_used = int(used.sum())
     dof = 2 * n_used - len(fi)
-    J = float(np.einsum("k,k,k->", w, r, r))
-    red = 0.0
-    if H_fit:
-        H_all = np.hstack(H_fit)
-        with np.errstate(over="ignore", divide="ignore"):
-            p_inv = 1.0 / (np.concatenate(var_fit) * scale)
-        red = _reduction(r, w, A, N, H_all, p_inv)
-    with np.errstate(over="ignore"):
-        chi2 = max(J - red, 0.0) * scale
+    chi2 = (residual_chi2(r, w, A, np.hstack(H_fit), np.concatenate(var_fit), scale)
+            if H_fit else residual_chi2(r, w, A, None, None, scale))
     rms, rms_sig = _rms(r, sol)
 
     def candidates():
@@ -120,7 +113,7 @@ def consider_estimate(obs: Observations, sol: Solution, systematics: Systematics
         cand = {name: H[:, every_s.columns(name)] for name in every_s.sources}
         if mode == "II":
             cand["gravity"] = ev.A[1:3].T
-        return consider_candidates(r, w, A, N, cand, 0, scale)
+        return consider_candidates(r, w, A, cand, 0, scale)
 
     return Estimate(sol.alpha_rad, budget, chi2, dof, rms, rms_sig, candidates)
 

@@ -37,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from .fit import fit_cost
 from .gravity_rows import GravityRows
 from .model import Evaluation, Observations, WeightModel, evaluate
 from .editing import _edit, _observed_masks, edit_rounds, frame_classes, robust_start
@@ -157,10 +158,7 @@ class _Model:
                 contraction = rho
             if step <= opt.convergence_rad or (rho < 0.1 and step * rho / (1.0 - rho) <= opt.convergence_rad):
                 self.q, self.dq = q + dq, dq
-                # the quadratic model's minimum: J − bᵀ M⁻¹ b
-                bn = b / d
-                chi2 = max(cost - float(bn @ K @ bn), 0.0)
-                self.system = (K, d, r, w, J, kinds, chi2)
+                self.system = (K, d, r, w, J, kinds)
                 return Status.CONVERGED, alpha, ev, da.copy(), it, history, M, contraction
             previous = step
             if step > opt.max_step_rad:
@@ -228,8 +226,11 @@ def solve_fused(obs: Observations, weights: WeightModel, alpha0: NDArray,
     fit = None
     N_alpha = np.zeros((3, 3))
     if status is Status.CONVERGED:
-        K, d, r, w, J, kinds, chi2 = model.system
-        fit = FusedFit(K, d, model.G, r, w, J, kinds, model.q.copy(), chi2 * model.G, syst)
+        K, d, r, w, J, kinds = model.system
+        # χ²: the quadratic model's minimum over every state (the priors are rows)
+        with np.errstate(over="ignore"):
+            chi2 = fit_cost(r, w, J) * model.G
+        fit = FusedFit(K, d, model.G, r, w, J, kinds, model.q.copy(), chi2, syst)
         P = fit.covariance()[:3, :3]
         sig = np.sqrt(np.abs(np.diag(P)))
         if not np.all(np.isfinite(P)) or sig.max() > opt.max_sigma_rad:
