@@ -115,7 +115,10 @@ def test_weights_too_small_fail_the_lower_tail():
 
 def test_a_failed_fit_prints_its_statistic_with_sane_precision():
     """Weights of 1e-290 and 1e290: χ² ~ 1e292 is printed in scientific notation, not as a
-    300-digit number."""
+    300-digit number — and it is the right χ²: the trunnion rows' Σ C2 z² (z ≈ 1σ, so
+    ≈ 300 · 1e290) less the little that estimating α and the gravity angles explains
+    (≈ 3 of 300 rows' worth, and the gravity vector agrees with the RR tilt to its σ), far
+    above its dof: the residuals exceed the declared errors, never "smaller than"."""
     from estimators.attitude import WeightModel
     rng = np.random.default_rng(25)
     case = make_case(np.radians([55.0, 9.0, 3.0]), rng)
@@ -125,3 +128,11 @@ def test_a_failed_fit_prints_its_statistic_with_sane_precision():
     assert res.status is Status.POOR_FIT
     chi2_text = res.message.split("chi2 ")[1].split(" ")[0]
     assert "e+" in chi2_text and len(chi2_text) < 12, chi2_text
+    sol = res.solution
+    n, used = sol.used.size, sol.used
+    z_T = sol.evaluation.residual[n:][used] / sol.sigma_trunnion[used]
+    J = 1e290 * float(np.sum(z_T**2))        # the shaft rows' C1 z² add ~1e-288
+    assert 0.95 * J < res.fit.chi2 <= J * (1 + 1e-12), (res.fit.chi2, J)
+    assert res.fit.high and not res.fit.low
+    assert res.message.startswith("the residuals do not fit the declared errors")
+    assert "smaller than the declared errors" not in res.message

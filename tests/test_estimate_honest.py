@@ -126,6 +126,21 @@ def test_poor_fit_exits_4_with_alpha_sigma_and_the_cause(tmp_path, bare):
     assert code == 0 and res["fit"]["ok"] is False
 
 
+def test_absurd_weights_get_the_statistic_and_the_reason_right(tmp_path, doc):
+    """C1 = 1e-290, C2 = 1e290 (accepted by the validator): the trunnion rows' residuals of
+    about a σ weigh 1e290 each, so χ² ≈ 1e292 ≫ dof — exit 4 with the residuals too large
+    for the declared errors, never "smaller than" them (nor a χ² of 0)."""
+    d = json.loads(json.dumps(doc))
+    d["weights"].update(c1=1e-290, c2=1e290)
+    code, _, err, res = run(tmp_path, d, *ONE, "--mode", "II", "--gravity", "G1")
+    assert code == 4, err
+    fit = res["fit"]
+    assert fit["ok"] is False and 1e291 < fit["chi2"] < 1e293 and fit["p_value"] == 0.0
+    line = [l for l in err.splitlines() if l.startswith("lmatt estimate: poor_fit")]
+    assert len(line) == 1 and "the residuals do not fit the declared errors" in line[0]
+    assert "smaller than the declared errors" not in err
+
+
 def test_fused_mode(tmp_path, doc):
     code, _, err, res = run(tmp_path, doc, *ONE, "--mode", "fused", "--gravity", "G1,G2")
     assert code == 0, err
