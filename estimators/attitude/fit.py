@@ -147,7 +147,9 @@ def fit_cost(r: NDArray, w: NDArray, A: NDArray, H: NDArray | None = None,
     if H is None or H.shape[1] == 0:
         if n <= 3:
             # G = [Ã; y][Ã; y]ᵀ: N = ÃÃᵀ, b = Ã y, J = |y|²
-            Z = np.vstack([A, r]) * s
+            Z = np.empty((n + 1, s.size))
+            np.multiply(A, s, out=Z[:n])
+            np.multiply(r, s, out=Z[n])
             G = gram(Z, Z).tolist()
             N, b, J = [row[:n] for row in G[:n]], [row[n] for row in G[:n]], G[n][n]
             x = solve_small(N, b, 1e15)
