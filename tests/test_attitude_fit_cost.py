@@ -133,3 +133,27 @@ def test_the_statistic_does_not_move_with_the_last_bits_of_the_residuals(offset)
     for _ in range(20):
         r2 = r * (1.0 + 1e-15 * rng.normal(size=r.size))
         assert residual_chi2(r2, w, A, H, p_var, scale) == pytest.approx(ref, rel=1e-12)
+
+
+@pytest.mark.parametrize("c", [1.0, 1e-2, 1e4, 1e6])
+def test_the_fused_statistic_is_the_minimum_of_its_stacked_rows(c):
+    """The fused mode's χ² (from its last normal equations: at convergence the last
+    correction explains ~1e-12 of the cost) and the explicit residual computation on the
+    same rows both equal the SVD solve on its stacked RR, gravity and prior rows, for
+    RR weights from 1e-2 to 1e6 times the declared ones."""
+    from estimators.attitude import GravityRows, Systematics, solve_fused, start_attitude
+    from estimators.attitude.uncertainty import Uncertainty
+    rng = np.random.default_rng(93)
+    unc = Uncertainty(rr_bias_rad=(5e-4, 5e-4), time_tag_s=0.02,
+                      csm_position_m=(200.0, 600.0, 200.0), gravity_rad=2e-4,
+                      lm_vector_m=(50.0, 50.0, 50.0))
+    case = make_case(np.radians([200.0, -5.0, 7.0]), rng, unc=unc)
+    weights = WeightModel(1e-3, 0.05, 1e-3, 0.05, c1=c, c2=c)
+    obs = build_observations(case.batches, case.ephemeris, case.lm_used)
+    g = GravityRows(case.gravity[0].g_B[None, :], unc.gravity_sigma_rad, 1.0)
+    syst = Systematics(obs, case.ephemeris, case.lm_used, unc)
+    sol, ffit = solve_fused(obs, weights, start_attitude(obs, "fused", g.g_B[0]), g, syst)
+    assert ffit is not None, sol.message
+    ref = lstsq_chi2(ffit.r, ffit.w, ffit.J, scale=ffit.G)
+    assert ffit.chi2 == pytest.approx(ref, rel=1e-10)
+    assert fit_cost(ffit.r, ffit.w, ffit.J) * ffit.G == pytest.approx(ref, rel=1e-10)

@@ -35,7 +35,7 @@ from .linalg3 import eig_extremes, solve_small
 from .sums import combine, dot, gram, products
 
 __all__ = ["FitTest", "chi2_test", "residual_chi2", "explained_chi2", "fit_cost",
-           "p_value", "fit_test"]
+           "converged_minimum", "p_value", "fit_test"]
 
 
 @dataclass(frozen=True)
@@ -114,6 +114,15 @@ def _inverse_scaled(G: NDArray) -> tuple[NDArray, float]:
     return (Vk / lam[keep]) @ Vk.T, float(cond)
 
 
+def converged_minimum(J: float, red: float, cond: float = 1e8) -> float | None:
+    """J − red, the minimum of a quadratic cost from its value J and the part
+    red = bᵀN⁻¹b the correction from there explains — when that is exact: red is known to
+    ~1e-16 · cond(N) of itself, so for 0 ≤ red · cond ≤ 100 J (with the default cond,
+    red ≤ 1e-6 J: a converged iterate) the result carries ≤ 1e-14 of J in error, and
+    nothing cancels.  None otherwise: form the residual (:func:`fit_cost`)."""
+    return J - red if 0.0 <= red and red * cond <= 100.0 * J else None
+
+
 def fit_cost(r: NDArray, w: NDArray, A: NDArray, H: NDArray | None = None,
              p_inv: NDArray | None = None) -> float:
     """min over δα and p of  Σ w (r − Aᵀδα − H p)² + Σ p_inv p²  (in the units of ``w``).
@@ -153,12 +162,10 @@ def fit_cost(r: NDArray, w: NDArray, A: NDArray, H: NDArray | None = None,
             G = gram(Z, Z).tolist()
             N, b, J = [row[:n] for row in G[:n]], [row[n] for row in G[:n]], G[n][n]
             x = solve_small(N, b, 1e15)
-            red = math.fsum(xi * bi for xi, bi in zip(x, b)) if x is not None else math.inf
-            if 0.0 <= red <= 1e-6 * J:
-                # the attitude explains next to nothing (a converged iterate): J − bᵀN⁻¹b
-                # loses nothing to cancellation, and bᵀN⁻¹b is known to ~1e-16 · cond of
-                # itself, ≤ 1e-6 of J
-                return J - red
+            if x is not None:
+                chi2 = converged_minimum(J, math.fsum(xi * bi for xi, bi in zip(x, b)))
+                if chi2 is not None:
+                    return chi2
         B = A * s
         Binv, _ = _inverse_scaled(products(B, B))
         e = s * r

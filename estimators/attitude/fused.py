@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .fit import fit_cost
+from .fit import converged_minimum, fit_cost
 from .gravity_rows import GravityRows
 from .model import Evaluation, Observations, WeightModel, evaluate
 from .editing import _edit, _observed_masks, edit_rounds, frame_classes, robust_start
@@ -150,7 +150,7 @@ class _Model:
             solved = _solve(M, b, opt.max_condition)
             if isinstance(solved, str):
                 return Status.UNOBSERVABLE, alpha, ev, zero, it - 1, history, solved, contraction
-            dx, K, d = solved
+            dx, K, d, cond = solved
             da, dq = dx[:3], dx[3:]
             step = float(np.max(np.abs(da)))
             rho = step / previous if previous < math.inf else (contraction if it == 1 else math.inf)
@@ -158,7 +158,9 @@ class _Model:
                 contraction = rho
             if step <= opt.convergence_rad or (rho < 0.1 and step * rho / (1.0 - rho) <= opt.convergence_rad):
                 self.q, self.dq = q + dq, dq
-                self.system = (K, d, r, w, J, kinds)
+                bn = b / d
+                # the part of the cost this last correction explains: bᵀ M⁻¹ b
+                self.system = (K, d, r, w, J, kinds, cost, float(bn @ K @ bn), cond)
                 return Status.CONVERGED, alpha, ev, da.copy(), it, history, M, contraction
             previous = step
             if step > opt.max_step_rad:
@@ -185,8 +187,8 @@ class _Model:
 
 
 def _solve(M: NDArray, b: NDArray, max_condition: float):
-    """(x, K, d) for M x = b with Jacobi scaling (Ms = M / d dᵀ, K = Ms⁻¹), or the reason
-    the system is singular."""
+    """(x, K, d, condition of Ms) for M x = b with Jacobi scaling (Ms = M / d dᵀ,
+    K = Ms⁻¹), or the reason the system is singular."""
     d = np.sqrt(np.diag(M))
     if not (np.all(np.isfinite(d)) and np.all(d > 0)):
         return "the normal matrix is singular: an axis has no information in the used frames"
@@ -197,7 +199,7 @@ def _solve(M: NDArray, b: NDArray, max_condition: float):
         return (f"the normal matrix is singular (condition {cond} > {max_condition:.0e}): "
                 f"an axis is unobservable with this geometry and these errors")
     K = (V / lam) @ V.T
-    return (K @ (b / d)) / d, K, d
+    return (K @ (b / d)) / d, K, d, float(lam[-1] / lam[0])
 
 
 def solve_fused(obs: Observations, weights: WeightModel, alpha0: NDArray,
@@ -226,10 +228,11 @@ def solve_fused(obs: Observations, weights: WeightModel, alpha0: NDArray,
     fit = None
     N_alpha = np.zeros((3, 3))
     if status is Status.CONVERGED:
-        K, d, r, w, J, kinds = model.system
+        K, d, r, w, J, kinds, cost, red, cond = model.system
         # χ²: the quadratic model's minimum over every state (the priors are rows)
+        chi2 = converged_minimum(cost, red, cond)
         with np.errstate(over="ignore"):
-            chi2 = fit_cost(r, w, J) * model.G
+            chi2 = (fit_cost(r, w, J) if chi2 is None else chi2) * model.G
         fit = FusedFit(K, d, model.G, r, w, J, kinds, model.q.copy(), chi2, syst)
         P = fit.covariance()[:3, :3]
         sig = np.sqrt(np.abs(np.diag(P)))
