@@ -114,12 +114,12 @@ def _inverse_scaled(G: NDArray) -> tuple[NDArray, float]:
     return (Vk / lam[keep]) @ Vk.T, float(cond)
 
 
-def converged_minimum(J: float, red: float, cond: float = 1e8) -> float | None:
+def converged_minimum(J: float, red: float, cond: float) -> float | None:
     """J − red, the minimum of a quadratic cost from its value J and the part
     red = bᵀN⁻¹b the correction from there explains — when that is exact: red is known to
-    ~1e-16 · cond(N) of itself, so for 0 ≤ red · cond ≤ 100 J (with the default cond,
-    red ≤ 1e-6 J: a converged iterate) the result carries ≤ 1e-14 of J in error, and
-    nothing cancels.  None otherwise: form the residual (:func:`fit_cost`)."""
+    ~1e-16 · cond(N) of itself, so for 0 ≤ red · cond ≤ 100 J (a converged iterate) the
+    result carries ≤ 1e-14 of J in error, and nothing cancels.  None otherwise: form the
+    residual (:func:`fit_cost`)."""
     return J - red if 0.0 <= red and red * cond <= 100.0 * J else None
 
 
@@ -140,9 +140,9 @@ def fit_cost(r: NDArray, w: NDArray, A: NDArray, H: NDArray | None = None,
        the attitude's columns: nothing is assumed of r (a Gauss–Newton iterate leaves
        AᵀWr ≠ 0 at the convergence tolerance).  Rounding leaves a part along Ã of
        ~1e-16 · cond(ÃÃᵀ), which adds only its square to the minimum: one pass, a second
-       when cond > 1e8.  Without H, when the attitude explains at most 1e-6 of |y|² (a
-       converged iterate), the minimum is |y|² − bᵀ(ÃÃᵀ)⁻¹b, b = Ã y, from one 4 × 4 sum:
-       a subtraction of a number ≤ 1e-6 of the other loses nothing;
+       when cond > 1e8.  Without H and with at most 3 states, when the attitude explains
+       little of |y|² (a converged iterate, :func:`converged_minimum`), the minimum is
+       |y|² − bᵀ(ÃÃᵀ)⁻¹b, b = Ã y, from one 4 × 4 sum: nothing cancels;
     2. the parameters u = |H̃| p on the scaled columns (F/|H̃|; λ), λ = √p_inv / |H̃|,
        solved through the eigenvalues of their Gram matrix (each column of unit length
        before the projection: directions below ``_TOL_FREE`` dropped for free
@@ -162,8 +162,9 @@ def fit_cost(r: NDArray, w: NDArray, A: NDArray, H: NDArray | None = None,
             G = gram(Z, Z).tolist()
             N, b, J = [row[:n] for row in G[:n]], [row[n] for row in G[:n]], G[n][n]
             x = solve_small(N, b, 1e15)
-            if x is not None:
-                chi2 = converged_minimum(J, math.fsum(xi * bi for xi, bi in zip(x, b)))
+            lo, hi = eig_extremes(N)
+            if x is not None and lo > 0:
+                chi2 = converged_minimum(J, math.fsum(xi * bi for xi, bi in zip(x, b)), hi / lo)
                 if chi2 is not None:
                     return chi2
         B = A * s
