@@ -157,3 +157,11 @@ def test_the_fused_statistic_is_the_minimum_of_its_stacked_rows(c):
     ref = lstsq_chi2(ffit.r, ffit.w, ffit.J, scale=ffit.G)
     assert ffit.chi2 == pytest.approx(ref, rel=1e-10)
     assert fit_cost(ffit.r, ffit.w, ffit.J) * ffit.G == pytest.approx(ref, rel=1e-10)
+
+
+def test_the_shortcut_from_the_normal_equations_is_taken_only_when_it_is_exact():
+    from estimators.attitude.fit import converged_minimum
+    assert converged_minimum(1.0, 1e-4, 446.0) == 1.0 - 1e-4
+    assert converged_minimum(1.0, 1e-4, 1e8) is None          # error up to 1e-12 of J
+    assert converged_minimum(1.0, 0.5, 1.0) is None           # a difference, not a tiny part
+    assert converged_minimum(1.0, -1e-20, 1.0) is None

@@ -117,10 +117,10 @@ def _inverse_scaled(G: NDArray) -> tuple[NDArray, float]:
 def converged_minimum(J: float, red: float, cond: float) -> float | None:
     """J − red, the minimum of a quadratic cost from its value J and the part
     red = bᵀN⁻¹b the correction from there explains — when that is exact: red is known to
-    ~1e-16 · cond(N) of itself, so for 0 ≤ red · cond ≤ 100 J (a converged iterate) the
-    result carries ≤ 1e-14 of J in error, and nothing cancels.  None otherwise: form the
-    residual (:func:`fit_cost`)."""
-    return J - red if 0.0 <= red and red * cond <= 100.0 * J else None
+    ~1e-16 · cond(N) of itself, so for 0 ≤ red ≤ J · min(1e-3, 100 / cond) (a converged
+    iterate) the result carries ≤ 1e-14 of J in error, nothing cancels, and it is
+    ≥ 0.999 J.  None otherwise: form the residual (:func:`fit_cost`)."""
+    return J - red if 0.0 <= red <= J * min(1e-3, 100.0 / cond) else None
 
 
 def fit_cost(r: NDArray, w: NDArray, A: NDArray, H: NDArray | None = None,
