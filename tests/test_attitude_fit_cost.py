@@ -106,7 +106,8 @@ def absurd_problem(alpha_offset_rad=1e-7):
 @pytest.mark.parametrize("offset", [1e-7, 3e-9])
 def test_the_statistic_is_invariant_under_a_common_scaling_of_the_weights(offset):
     """Every weight and prior weight times c = 1e±100: the minimum times c, to 1e-12 —
-    with absurd C1, C2 and with ordinary ones (every used row weight 1..2)."""
+    with absurd C1, C2 and with ordinary ones (every used row weight 1..2); and the
+    parameters' partials times 1e±100 (their units) change nothing."""
     r, w, A, H, p_var, scale = absurd_problem(offset)
     ordinary = np.where(w > 0, 1.0 + w, 0.0)
     for ww, sc in [(w, scale), (ordinary, 1e6)]:
@@ -115,6 +116,10 @@ def test_the_statistic_is_invariant_under_a_common_scaling_of_the_weights(offset
         assert ref > 0
         for c in (1e100, 1e-100):
             assert fit_cost(r, ww * c, A, H, p_inv * c) / c == pytest.approx(ref, rel=1e-12)
+        # nor do the parameters' units: H → k H, p → p / k, the prior weights × k² (with
+        # C2 = 1e290 they are 1e-289 already: only k > 1 keeps them representable)
+        for k in ((1e100, 1e-100) if sc < 1e100 else (1e100,)):
+            assert fit_cost(r, ww, A, H * k, p_inv * k**2) == pytest.approx(ref, rel=1e-12)
     # in true units: C1, C2 → C1·c, C2·c is w̃ unchanged and the scale times c
     ref = residual_chi2(r, w, A, H, p_var, scale)
     assert residual_chi2(r, w * 1e100, A, H, p_var, scale * 1e-100) == pytest.approx(ref, rel=1e-12)

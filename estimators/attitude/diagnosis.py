@@ -72,8 +72,7 @@ def fused_candidates(ffit, H_all: dict, gravity: bool) -> dict:
         else:
             E = np.zeros((R, H_all[name].shape[1]))
             E[:n_rr] = H_all[name]
-        with np.errstate(over="ignore"):
-            left[name] = fit_cost(ffit.r, ffit.w, ffit.J, E, np.zeros(E.shape[1])) * ffit.G
+        left[name] = fit_cost(ffit.r, ffit.w, ffit.J, E, np.zeros(E.shape[1])) * ffit.G
     return left
 
 

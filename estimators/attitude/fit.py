@@ -195,15 +195,16 @@ def fit_cost(r: NDArray, w: NDArray, A: NDArray, H: NDArray | None = None,
     lam = np.where(held, 0.0, lam)
     c = np.where(held, 0.0, 1.0 / np.hypot(1.0, lam))
     lam_c = np.where(held, 1.0, lam * c)
-    f = c / np.where(d > 0, d, 1.0)                         # column j of the solve = f_j F_j
-    G = products(F, F) * np.outer(f, f) + np.diag(lam_c ** 2)
+    # the solve's columns F̂_j = c_j F_j / |H̃_j| (length ≤ 1: |F_j| ≤ |H̃_j|)
+    Fh = F * (c / np.where(d > 0, d, 1.0))[:, None]
+    G = products(Fh, Fh) + np.diag(lam_c ** 2)
     Ginv = _pinv(G, _TOL_FREE if np.any(p_inv == 0) else _TOL_ROUNDING)
     u = np.zeros(n_p)
     res, prior = e, np.zeros(n_p)
     for _ in range(2):
-        # u += Ĝ⁻¹ (F̂ e_u − λ̂ (λ̂ u)), e_u = e − F̂ᵀ u, F̂ = diag(f) F, λ̂ = lam_c
-        u = u + Ginv @ (f * np.einsum("ik,k->i", F, res) - lam_c * prior)
-        res = e - np.einsum("i,ik->k", f * u, F)
+        # u += Ĝ⁻¹ (F̂ e_u − λ̂ (λ̂ u)), e_u = e − F̂ᵀ u, λ̂ = lam_c
+        u = u + Ginv @ (np.einsum("ik,k->i", Fh, res) - lam_c * prior)
+        res = e - np.einsum("i,ik->k", u, Fh)
         prior = lam_c * u
     return dot(res, res) + float(prior @ prior)
 
@@ -217,8 +218,7 @@ def residual_chi2(r: NDArray, w: NDArray, A: NDArray, H: NDArray | None,
     if H is not None and H.shape[1]:
         with np.errstate(over="ignore", divide="ignore"):
             p_inv = 1.0 / (np.asarray(p_var, dtype=float) * scale)
-    with np.errstate(over="ignore"):
-        return fit_cost(r, w, A, H, p_inv) * scale
+    return fit_cost(r, w, A, H, p_inv) * scale        # floats: may overflow to inf, silently
 
 
 def chi2_test(r: NDArray, w: NDArray, A: NDArray, H: NDArray | None,
@@ -236,5 +236,4 @@ def chi2_test(r: NDArray, w: NDArray, A: NDArray, H: NDArray | None,
 
 def explained_chi2(r: NDArray, w: NDArray, A: NDArray, H: NDArray, scale: float) -> float:
     """χ² left when the parameters of ``H`` (m, n_p) are estimated freely (no prior)."""
-    with np.errstate(over="ignore"):
-        return fit_cost(r, w, A, H, np.zeros(H.shape[1])) * scale
+    return fit_cost(r, w, A, H, np.zeros(H.shape[1])) * scale

@@ -231,8 +231,7 @@ def solve_fused(obs: Observations, weights: WeightModel, alpha0: NDArray,
         K, d, r, w, J, kinds, cost, red, cond = model.system
         # χ²: the quadratic model's minimum over every state (the priors are rows)
         chi2 = converged_minimum(cost, red, cond)
-        with np.errstate(over="ignore"):
-            chi2 = (fit_cost(r, w, J) if chi2 is None else chi2) * model.G
+        chi2 = (fit_cost(r, w, J) if chi2 is None else chi2) * model.G   # floats: inf at most
         fit = FusedFit(K, d, model.G, r, w, J, kinds, model.q.copy(), chi2, syst)
         P = fit.covariance()[:3, :3]
         sig = np.sqrt(np.abs(np.diag(P)))
