@@ -266,18 +266,26 @@ def test_reporting_libraries_load_only_for_their_outputs(tmp_path):
 
 def test_a_run_into_an_earlier_runs_directory_leaves_none_of_its_outputs(nominal_run, tmp_path):
     """`--no-rerun --no-figures` into a directory with a full run: the earlier recording and
-    figures go (they would belong to another result.json), files of the user's stay."""
+    figures go (they would belong to another result.json); the user's files stay, PNGs
+    under figures/ included."""
     run, first = nominal_run
     out = tmp_path / "again"
     write_run(run, out)
     assert (out / "recording.rrd").exists() and list((out / "figures").rglob("*.png"))
     (out / "notes.txt").write_text("mine")
     (out / "figures" / "sketch.txt").write_text("mine too")
+    (out / "figures" / "my_plot.png").write_bytes(b"png of mine")
+    (out / "figures" / "mine").mkdir()
+    (out / "figures" / "mine" / "plot.png").write_bytes(b"another")
+    ours = [p for p in (out / "figures").rglob("*.png") if "mine" not in p.parts and p.name != "my_plot.png"]
+    assert ours
     again = write_run(run, out, record=False, figures=False)
     assert not (out / "recording.rrd").exists()
-    assert not list((out / "figures").rglob("*.png"))
+    assert not any(p.exists() for p in ours)
     assert (out / "notes.txt").read_text() == "mine"
     assert (out / "figures" / "sketch.txt").read_text() == "mine too"
+    assert (out / "figures" / "my_plot.png").read_bytes() == b"png of mine"
+    assert (out / "figures" / "mine" / "plot.png").read_bytes() == b"another"
     assert set(again.files) == {"telemetry.json", "result.json", "report.html", "timings.json"}
     assert all(p.exists() for p in again.files.values())
     # and the full run again puts every figure back

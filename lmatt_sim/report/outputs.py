@@ -18,8 +18,10 @@
 Outputs are written into a staging directory beside ``out_dir`` and moved into place only
 when the run is complete, so a failed run leaves no partial output behind.  A run into the
 directory of an earlier one then removes the earlier run's recording and figures that it
-did not write itself (``--no-rerun``, ``--no-figures``, an estimate of another name), so
-that no file in the directory is older than ``result.json``; nothing else is touched.  matplotlib and
+did not write itself (``--no-rerun``, ``--no-figures``, an estimate of another name):
+``recording.rrd``, ``figures/touchdown.png`` and ``figures/<estimate>/<figure>.png`` of the
+names lmatt writes, so no output of another run stays beside ``result.json``; no other
+file is touched.  matplotlib and
 rerun are imported only when figures or the recording are asked for.
 """
 
@@ -162,17 +164,17 @@ def _remove_stale(out: Path, placed: dict[str, Path]) -> None:
     """Remove the recording and the figures in ``out`` that this run did not write (left by
     an earlier run into the same directory), and figure directories left empty."""
     keep = {p.resolve() for p in placed.values()}
-    stale = [out / "recording.rrd"] if (out / "recording.rrd").exists() else []
     figures = out / "figures"
+    ours = {name for _, name, _ in ESTIMATE_FIGURES}
+    stale = [out / "recording.rrd", out / TOUCHDOWN_FIGURE]
     if figures.is_dir():
-        stale += list(figures.rglob("*.png"))
+        stale += [p for d in figures.iterdir() if d.is_dir() for p in d.iterdir()
+                  if p.name in ours]
     for path in stale:
-        if path.resolve() not in keep:
+        if path.is_file() and path.resolve() not in keep:
             with contextlib.suppress(OSError):
                 path.unlink()
     if figures.is_dir():
-        for d in sorted((p for p in figures.rglob("*") if p.is_dir()), key=lambda p: -len(p.parts)):
+        for d in [d for d in figures.iterdir() if d.is_dir()] + [figures]:
             with contextlib.suppress(OSError):
                 d.rmdir()                # only if empty
-        with contextlib.suppress(OSError):
-            figures.rmdir()
