@@ -5,7 +5,7 @@ touchdown is simulated at ``physics.timestep_s`` and at half of it; the settled 
 are compared (rotation angle between them, and per α component).  A case whose difference
 exceeds the tolerance (0.01°) is then tested for chaos: at the default step the descent
 state is perturbed by ±1e-4 m/s in the descent rate and by ±1 mm in the start position
-(east), four runs, far below anything a descent is known to; if the perturbed attitudes
+(east), four runs, far below how well a descent's state is ever known; if the perturbed attitudes
 spread as much as the timestep changed it (the timestep difference is within 3× their
 largest departure), the case is "chaotic" (sensitive to its start, not to the
 integration) and its spread is reported; otherwise "not converged", and settled at a
@@ -114,7 +114,7 @@ def shipped_scenarios() -> list[str]:
 def markdown(rows: list[dict]) -> str:
     """The study as a table per scenario: cases, converged, chaotic (max spread), not
     converged, failed; largest and median difference."""
-    lines = ["| scenario | timestep | cases | converged (≤ 0.01°) | chaotic (spread) | not converged | failed | median Δ | max Δ (converged) | median Δ(½, ¼) / Δ, not converged |",
+    lines = ["| scenario | timestep | cases | converged (≤ 0.01°) | chaotic (largest spread) | not converged | failed | median Δ | max Δ of the converged | median Δ(½, ¼)/Δ, not converged |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for name in sorted({r["scenario"] for r in rows}):
         rs = [r for r in rows if r["scenario"] == name]

@@ -11,9 +11,10 @@ case and damping:
 
 The damping (and, with ``--frictionloss``, a Coulomb friction in the same tendons, N) is
 changed in the compiled model (``mjModel.tendon_damping``, ``tendon_frictionloss``) before
-the descent starts; nothing else differs from ``lmatt run``.  Default cases: the hardest of
-the convergence study (seeds 0–19), where the two steps differed most, and three that
-converged.  The case ``rock:0`` is the construction of
+the descent starts; nothing else differs from ``lmatt run``.  Default cases: 18 of the
+convergence study's (seeds 0–19) — every case an earlier version of that study found not
+converged or unsettled, five it found chaotic, and two converged ones (nominal 0,
+gravity_mode 0).  The case ``rock:0`` is the construction of
 ``tests/test_lander.py::test_a_footpad_comes_to_rest_on_a_rock`` (a flat patch, a 1.2 m
 rock 0.25 m high under the forward footpad, an aligned drop at 0.5 m/s).  docs/lander.md ("Convergence") gives the measured table and what it means.
 """
@@ -82,7 +83,7 @@ def _rock(timestep_s: float, damping_n_s_m: float, frictionloss_n: float):
     lander.start(DescentState(mode="aligned_drop", drop_height_m=0.02, vertical_speed_m_s=0.5,
                               horizontal_speed_m_s=0.05, horizontal_azimuth_rad=math.radians(70.0),
                               heading_rad=math.radians(90.0)))
-    st = lander.touch_down(SettleCriteria(max_time_s=40.0))
+    st = lander.touch_down(SettleCriteria())     # the test's criteria
     return st.C_BL, st.touchdown.settle_time_s
 
 
@@ -101,6 +102,7 @@ def study_case(args) -> dict:
         C1, _ = settle(name, seed, 0.5 * dt, c, fl)
     except Exception as exc:            # a case that does not settle is reported
         row["error"] = f"{type(exc).__name__}: {exc}"
+        row["unsettled"] = type(exc).__name__ == "DidNotSettleError"
         return row
     row.update(diff_deg=_angle_deg(C0, C1), settle_time_s=t0)
     return row
@@ -114,29 +116,40 @@ def table(rows: list[dict], dampings: list[float]) -> str:
         cells = []
         for c in dampings:
             r = next(r for r in rows if (r["scenario"], r["seed"], r["damping_n_s_m"]) == (name, seed, c))
-            cells.append("did not settle" if "error" in r else f"{r['diff_deg']:.4f}°")
+            cells.append(f"{r['diff_deg']:.4f}°" if "error" not in r else
+                         "did not settle" if r["unsettled"] else f"failed ({r['error'].split(':')[0]})")
         lines.append(f"| {name} {seed} | " + " | ".join(cells) + " |")
     med = []
     for c in dampings:
         d = [r["diff_deg"] for r in rows if r["damping_n_s_m"] == c and "diff_deg" in r]
         ok = sum(x <= 0.01 for x in d)
         failed = sum(1 for r in rows if r["damping_n_s_m"] == c and "error" in r)
-        med.append((f"median {np.median(d):.4f}°, " if d else "") + f"{ok} ≤ 0.01°, {failed} did not settle")
+        med.append((f"median {np.median(d):.4f}° of those settled, " if d else "")
+                   + f"{ok} ≤ 0.01°, {failed} did not settle")
     lines.append("| all | " + " | ".join(med) + " |")
     return "\n".join(lines)
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0],
+                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     ap.add_argument("--damping", default="500,5000,15000", help="N s/m, comma-separated")
     ap.add_argument("--frictionloss", type=float, default=0.0,
                     help="Coulomb friction in the secondary struts, N (0 as shipped)")
-    ap.add_argument("--cases", default=DEFAULT_CASES, help="scenario:seed, comma-separated")
-    ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1))
+    ap.add_argument("--cases", default=DEFAULT_CASES,
+                    help="scenario:seed, comma-separated; 'rock:0' is the footpad-on-a-rock test")
+    ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes")
     ap.add_argument("--out", default=None, help="write the rows as JSON")
     a = ap.parse_args(argv)
-    dampings = [float(x) for x in a.damping.split(",")]
-    cases = [(c.split(":")[0], int(c.split(":")[1])) for c in a.cases.split(",")]
+    try:
+        dampings = [float(x) for x in a.damping.split(",")]
+        cases = [(c.split(":")[0], int(c.split(":")[1])) for c in a.cases.split(",")]
+    except (ValueError, IndexError):
+        ap.error("--damping takes numbers and --cases scenario:seed pairs, comma-separated")
+    from lmatt_sim.scenario.file import BUILTIN_SCENARIOS
+    unknown = sorted({n for n, _ in cases if n != "rock" and n not in BUILTIN_SCENARIOS})
+    if unknown:
+        ap.error(f"unknown scenario(s) {', '.join(unknown)}; built-in: {', '.join(sorted(BUILTIN_SCENARIOS))}")
     jobs = [(n, s, c, a.frictionloss) for n, s in cases for c in dampings]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=a.jobs) as pool:
