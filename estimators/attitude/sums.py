@@ -24,14 +24,9 @@ CHUNK = 4096
 
 
 def gram(WM: NDArray, M: NDArray) -> NDArray:
-    """Σ_k WM[:, k] M[:, k]ᵀ, (m, m) for (m ≤ 4, K) arrays: WM @ Mᵀ in chunks of rows."""
-    K = M.shape[1]
-    if K <= CHUNK:
-        return WM @ M.T
-    G = WM[:, :CHUNK] @ M[:, :CHUNK].T
-    for k in range(CHUNK, K, CHUNK):
-        G += WM[:, k:k + CHUNK] @ M[:, k:k + CHUNK].T
-    return G
+    """Σ_k WM[:, k] M[:, k]ᵀ, (m, m) for (m ≤ 4, K) arrays: WM @ Mᵀ in chunks of rows
+    (:func:`products`; for m = 4 the chunk is :data:`CHUNK`)."""
+    return products(WM, M)
 
 
 def dot(a: NDArray, b: NDArray) -> float:
