@@ -39,8 +39,9 @@ PERTURB_M = 1e-3
 
 
 def _settle(name: str, seed: int, timestep: float | None, dv: float = 0.0,
-            de: float = 0.0):
-    """Settled α (deg), C_BL, settle time and wall time of one case."""
+            de: float = 0.0, adjust=None):
+    """Settled α (deg), C_BL, settle time, wall time and steps of one case; ``adjust``
+    (a picklable function of the lander) may change the compiled model before the start."""
     from lmatt_sim.scenario.file import load_scenario
     from lmatt_sim.surface.simulate import STREAMS, _site, build_lander
     from lmatt_sim.surface.terrain import generate_terrain
@@ -52,6 +53,8 @@ def _settle(name: str, seed: int, timestep: float | None, dv: float = 0.0,
     terrain = generate_terrain(sc.terrain.to_spec(), rng[0])
     site = _site(sc)
     lander = build_lander(sc, terrain, site)
+    if adjust is not None:
+        adjust(lander)
     state = sc.lander.to_spec()
     if dv or de:
         state = replace(state, vertical_speed_m_s=state.vertical_speed_m_s + dv,

@@ -28,8 +28,13 @@ import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
+from functools import partial
+from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from convergence_study import _angle_deg, _settle  # noqa: E402
 
 DEFAULT_CASES = ("rock:0,crater_rim:0,boulder_field:2,nominal:6,gravity_mode:8,degraded_ags:10,"
                  "two_passes_settling:12,degraded_ags:15,boulder_field:16,degraded_ags:16,"
@@ -37,26 +42,21 @@ DEFAULT_CASES = ("rock:0,crater_rim:0,boulder_field:2,nominal:6,gravity_mode:8,d
                  "two_passes_settling:4,nominal:0,gravity_mode:0,crater_rim:5")
 
 
+def set_secondaries(damping_n_s_m: float, frictionloss_n: float, lander) -> None:
+    """Damping and Coulomb friction of the secondary struts in ``lander``'s compiled model."""
+    ids = lander.vehicle.secondary.ravel()
+    lander.model.tendon_damping[ids] = damping_n_s_m
+    lander.model.tendon_frictionloss[ids] = frictionloss_n
+
+
 def settle(name: str, seed: int, timestep_s: float, damping_n_s_m: float,
            frictionloss_n: float = 0.0):
     """Settled C_BL and settle time of scenario ``name`` on terrain seed ``seed``."""
     if name == "rock":
         return _rock(timestep_s, damping_n_s_m, frictionloss_n)
-    from lmatt_sim.scenario.file import load_scenario
-    from lmatt_sim.surface.simulate import STREAMS, _site, build_lander
-    from lmatt_sim.surface.terrain import generate_terrain
-
-    sc = load_scenario(name)
-    sc = sc.model_copy(update={"physics": sc.physics.model_copy(update={"timestep_s": timestep_s})})
-    rng = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(len(STREAMS))]
-    terrain = generate_terrain(sc.terrain.to_spec(), rng[0])
-    lander = build_lander(sc, terrain, _site(sc))
-    ids = lander.vehicle.secondary.ravel()
-    lander.model.tendon_damping[ids] = damping_n_s_m
-    lander.model.tendon_frictionloss[ids] = frictionloss_n
-    lander.start(sc.lander.to_spec())
-    st = lander.touch_down(sc.settling.to_spec())
-    return st.C_BL, st.touchdown.settle_time_s
+    _, C_BL, settle_time_s, _, _ = _settle(
+        name, seed, timestep_s, adjust=partial(set_secondaries, damping_n_s_m, frictionloss_n))
+    return C_BL, settle_time_s
 
 
 def _rock(timestep_s: float, damping_n_s_m: float, frictionloss_n: float):
@@ -77,19 +77,12 @@ def _rock(timestep_s: float, damping_n_s_m: float, frictionloss_n: float):
     terrain = Terrain(t0.heights_m, t0.cell_m, (), np.array([[4.242, 0.0, 1.2, 1.2, 0.25, 0.0]]))
     lander = Lander(build_scene(terrain, gravity_m_s2=site.gravity_m_s2, rock_radius_m=6.0,
                                 physics=PhysicsSpec(timestep_s=timestep_s)), site)
-    ids = lander.vehicle.secondary.ravel()
-    lander.model.tendon_damping[ids] = damping_n_s_m
-    lander.model.tendon_frictionloss[ids] = frictionloss_n
+    set_secondaries(damping_n_s_m, frictionloss_n, lander)
     lander.start(DescentState(mode="aligned_drop", drop_height_m=0.02, vertical_speed_m_s=0.5,
                               horizontal_speed_m_s=0.05, horizontal_azimuth_rad=math.radians(70.0),
                               heading_rad=math.radians(90.0)))
     st = lander.touch_down(SettleCriteria())     # the test's criteria
     return st.C_BL, st.touchdown.settle_time_s
-
-
-def _angle_deg(A, B) -> float:
-    c = (np.trace(A.T @ B) - 1.0) / 2.0
-    return math.degrees(math.acos(max(-1.0, min(1.0, c))))
 
 
 def study_case(args) -> dict:
