@@ -151,6 +151,11 @@ def main(argv=None) -> int:
     ap.add_argument("--markdown", action="store_true", help="print the table")
     a = ap.parse_args(argv)
     names = a.scenarios.split(",") if a.scenarios else shipped_scenarios()
+    unknown = sorted(set(names) - set(shipped_scenarios()))
+    if unknown:
+        ap.error(f"unknown scenario(s) {', '.join(unknown)}; shipped: {', '.join(shipped_scenarios())}")
+    if a.seeds < 1 or a.jobs < 1:
+        ap.error("--seeds and --jobs must be at least 1")
     # seed-major, so that a study stopped early covers every scenario
     cases = [(n, s) for s in range(a.first_seed, a.first_seed + a.seeds) for n in names]
     t0 = time.perf_counter()
