@@ -367,15 +367,21 @@ def test_every_scenario_reruns_to_the_same_recording_under_its_own_id(runs, name
     assert again.digest() == rec.digest()        # same directory name: even the name agrees
 
 
-def test_touchdown_on_both_timelines_and_the_lm_pose_over_it(runs):
-    """The nominal run's touchdown beyond what every scenario's test checks (the series on
-    both timelines): the pose on the touchdown timeline, nothing before the first contact,
-    terrain and meshes from its first instant, the plot views' ranges and the figure."""
-    out, d, rec = runs["nominal"]
-    td = out.simulation.truth.landed.touchdown          # the run's own, from its descent state
+def test_touchdown_on_both_timelines_and_the_lm_pose_over_it(tmp_path):
+    run = run_scenario(load_scenario("nominal"), name="nominal")
+    td = run.simulation.truth.landed.touchdown          # the run's own, from its descent state
     assert td is not None and td.history.t_s.size > 100
+    out = write_run(run, tmp_path / "td", figures=True)
+    rec = Recording(tmp_path / "td" / "recording.rrd")
     h = td.history
-    T = out.simulation.truth.landed.settle_time_s
+    T = run.simulation.truth.landed.settle_time_s
+    for k, leg in enumerate(LEGS):
+        t_m, s = rec.series(f"/touchdown/stroke_m/{leg}")
+        np.testing.assert_allclose(t_m, h.t_s - T, atol=1e-9)
+        np.testing.assert_allclose(s, h.stroke_m[:, k], atol=1e-12)
+        t_td, load = rec.series(f"/touchdown/pad_load_kn/{leg}", timeline="touchdown_time")
+        np.testing.assert_allclose(t_td, h.t_s, atol=1e-9)
+        np.testing.assert_allclose(load, 1e-3 * h.pad_load_n[:, k], rtol=1e-12)
     # the root pose over the touchdown, then at rest at 0
     mid = h.t_s.size // 2
     np.testing.assert_allclose(rec.latest_at("/world/lm", "Transform3D:translation",
@@ -394,7 +400,7 @@ def test_touchdown_on_both_timelines_and_the_lm_pose_over_it(runs):
     for origin in ("touchdown/stroke_m", "touchdown/pad_load_kn", "touchdown/attitude_from_rest_deg"):
         lo, hi = views[origin]["x_range_s"]
         assert lo <= h.t_s[0] - T and hi >= 0.0
-    page = (d / "report.html").read_text()
+    page = (tmp_path / "td" / "report.html").read_text()
     assert "Touchdown" in page and "peak deceleration" in page and "touchdown.png" in page
     assert "figures/touchdown.png" in out.files
 
