@@ -1,21 +1,21 @@
 """Convergence study of the settled truth: the default timestep against half of it.
 
 For every scenario given (default: every shipped scenario) and N terrain seeds each, the
-touchdown is simulated at ``physics.timestep_s`` and at half of it; the settled attitudes
-are compared (rotation angle between them, and per α component).  A case whose difference
-exceeds the tolerance (0.01°) is then tested for chaos: at the default step the descent
-state is perturbed by ±1e-4 m/s in the descent rate and by ±1 mm in the start position
-(east), four runs, far below how well a descent's state is ever known; if the perturbed attitudes
-spread as much as the timestep changed it (the timestep difference is within 3× their
-largest departure), the case is "chaotic" (sensitive to its start, not to the
-integration) and its spread is reported; otherwise "not converged", and settled at a
+verdict of :func:`lmatt_sim.surface.truth_check.check_truth` (its docstring has the rules):
+the touchdown is simulated at ``physics.timestep_s`` and at half of it and the settled
+attitudes compared (rotation angle between them, and per α component); a case that differs
+by more than 0.01° is landed from four perturbed starts at each step (descent rate
+±1e-4 m/s, start ±1 mm east), and is "chaotic" when the start moves it more than the
+tolerance and the two steps' clouds of outcomes are indistinguishable (exact permutation
+test on the shift of their mean attitudes, p ≥ 0.05) — the start decides the outcome, the
+step only draws another sample of it; otherwise "not converged", and settled at a
 quarter of the step too (``diff_quarter_deg``, half against quarter step): a difference
 that does not shrink as the step is halved again is no discretisation error.
 
     python benchmarks/convergence_study.py [--seeds 20] [--scenarios a,b] [--jobs 2]
         [--out docs/convergence.json] [--markdown]
 
-Each case settles twice (default and half step), four times more when it differs by more
+Each case settles twice (default and half step), eight times more when it differs by more
 than the tolerance, and once at the quarter step when not converged; a converged case
 takes about 10 s of one core.
 """
@@ -24,18 +24,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import replace
 
 import numpy as np
 
-TOLERANCE_DEG = 0.01
-PERTURB_M_S = 1e-4
-PERTURB_M = 1e-3
+from lmatt_sim.surface.truth_check import (PERTURB_M, PERTURB_M_S, TOLERANCE_DEG,  # noqa: F401
+                                           TouchdownCase, angle_deg, check_truth)
 
 
 def _settle(name: str, seed: int, timestep: float | None, dv: float = 0.0,
@@ -43,70 +40,23 @@ def _settle(name: str, seed: int, timestep: float | None, dv: float = 0.0,
     """Settled α (deg), C_BL, settle time, wall time and steps of one case; ``adjust``
     (a picklable function of the lander) may change the compiled model before the start."""
     from lmatt_sim.scenario.file import load_scenario
-    from lmatt_sim.surface.simulate import STREAMS, _site, build_lander
-    from lmatt_sim.surface.terrain import generate_terrain
 
     sc = load_scenario(name)
-    if timestep is not None:
-        sc = sc.model_copy(update={"physics": sc.physics.model_copy(update={"timestep_s": timestep})})
-    rng = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(len(STREAMS))]
-    terrain = generate_terrain(sc.terrain.to_spec(), rng[0])
-    site = _site(sc)
-    lander = build_lander(sc, terrain, site)
-    if adjust is not None:
-        adjust(lander)
-    state = sc.lander.to_spec()
-    if dv or de:
-        state = replace(state, vertical_speed_m_s=state.vertical_speed_m_s + dv,
-                        east_m=state.east_m + de)
-    lander.start(state)
-    w = time.perf_counter()
-    st = lander.touch_down(sc.settling.to_spec())
-    return (np.degrees(st.alpha_rad), st.C_BL, st.touchdown.settle_time_s,
-            time.perf_counter() - w, st.steps)
+    s = TouchdownCase(sc, seed, adjust).settle(sc.physics.timestep_s if timestep is None
+                                               else timestep, dv, de)
+    return s.alpha_deg, s.C_BL, s.settle_time_s, s.wall_s, s.steps
 
 
-def _angle_deg(A, B) -> float:
-    c = (np.trace(A.T @ B) - 1.0) / 2.0
-    return math.degrees(math.acos(max(-1.0, min(1.0, c))))
+_angle_deg = angle_deg
 
 
 def study_case(args) -> dict:
+    """The verdict on one (scenario, seed) as a row."""
     name, seed = args
     from lmatt_sim.scenario.file import load_scenario
-    dt = load_scenario(name).physics.timestep_s
-    out = {"scenario": name, "seed": seed, "timestep_s": dt}
-    try:
-        a0, C0, ts, w0, n0 = _settle(name, seed, dt)
-        a1, C1, _, w1, _ = _settle(name, seed, 0.5 * dt)
-    except Exception as exc:            # a failed settle is reported, not hidden
-        out.update(status="failed", error=f"{type(exc).__name__}: {exc}")
-        return out
-    diff = _angle_deg(C0, C1)
-    d_alpha = ((a1 - a0 + 180.0) % 360.0) - 180.0
-    out.update(alpha_deg=a0.tolist(), diff_deg=diff, d_alpha_deg=d_alpha.tolist(),
-               settle_time_s=ts, wall_s=w0, steps=n0, wall_half_s=w1)
-    if diff <= TOLERANCE_DEG:
-        out["status"] = "converged"
-        return out
-    spreads, failed = [], 0
-    for dv, de in ((-PERTURB_M_S, 0.0), (PERTURB_M_S, 0.0), (0.0, -PERTURB_M), (0.0, PERTURB_M)):
-        try:
-            _, Cp, *_ = _settle(name, seed, dt, dv, de)
-            spreads.append(_angle_deg(C0, Cp))
-        except Exception:               # a perturbed start that fails is no evidence of chaos
-            failed += 1
-    spread = float(np.max(spreads)) if spreads else 0.0
-    out["perturbed_failed"] = failed
-    out.update(spread_deg=spread, status="chaotic" if diff <= 3.0 * spread else "not converged")
-    if out["status"] == "not converged":
-        try:
-            _, C2, *_ = _settle(name, seed, 0.25 * dt)
-            out["diff_quarter_deg"] = _angle_deg(C1, C2)
-        except Exception as exc:
-            out["diff_quarter_deg"] = None
-            out["quarter_error"] = f"{type(exc).__name__}: {exc}"
-    return out
+    sc = load_scenario(name)
+    check = check_truth(TouchdownCase(sc, seed), sc.physics.timestep_s)
+    return {"scenario": name, "seed": seed, **check.to_json()}
 
 
 def shipped_scenarios() -> list[str]:
