@@ -26,6 +26,8 @@ from .io.errors import InputError
 __all__ = ["main", "build_parser"]
 
 EXIT_OK, EXIT_INPUT, EXIT_NO_ATTITUDE, EXIT_SIMULATION = 0, 2, 3, 4
+#: lmatt run --truth-check: the settled truth is not converged (or a check settle failed)
+EXIT_TRUTH = 7
 
 
 class _Parser(argparse.ArgumentParser):
@@ -141,6 +143,11 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--seed", type=_seed, metavar="N", help="seed (default: the scenario's)")
     r.add_argument("--no-rerun", action="store_true", help="do not write recording.rrd")
     r.add_argument("--no-figures", action="store_true", help="do not draw the report figures")
+    r.add_argument("--truth-check", action="store_true",
+                   help="check that the settled truth is converged: land it again at half the "
+                   "timestep and, if that moves it by more than 0.01 deg, from perturbed starts "
+                   "and at a quarter of the step (up to ten more settles, two at a time); the "
+                   "verdict is result.json's truth_check; exit 7 when not converged")
     r.add_argument("--quiet", action="store_true", help="no progress and no summary")
     r.set_defaults(func=_cmd_run)
 
@@ -306,7 +313,7 @@ def _cmd_run(args) -> int:
     with ReportWorkers(kinds) as workers:
         try:
             run = run_scenario(scenario, args.seed, name=name, source=str(path),
-                               progress=not args.quiet)
+                               progress=not args.quiet, check_truth=args.truth_check)
         except SimulationError as exc:
             print(f"lmatt run: {path}: the simulation failed: {exc}", file=sys.stderr)
             return EXIT_SIMULATION
@@ -318,7 +325,16 @@ def _cmd_run(args) -> int:
         if not e.as_expected:
             print(f"lmatt run: estimate {e.name}: {e.result.status.value} (expected "
                   f"{e.config.expect}): {e.result.message}", file=sys.stderr)
-    return EXIT_OK if run.ok else EXIT_NO_ATTITUDE
+    if not run.ok:
+        return EXIT_NO_ATTITUDE
+    check = run.truth_check
+    if check is not None and check.status not in ("converged", "chaotic"):
+        print(f"lmatt run: {path}: the settled truth is {check.status}: "
+              + (check.error if check.error else
+                 f"halving the {1e3 * check.timestep_s:g} ms step moves it by {check.diff_deg:.3f} deg")
+              + " (result.json truth_check)", file=sys.stderr)
+        return EXIT_TRUTH
+    return EXIT_OK
 
 
 def _cmd_view(args) -> int:

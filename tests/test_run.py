@@ -292,3 +292,49 @@ def test_a_run_into_an_earlier_runs_directory_leaves_none_of_its_outputs(nominal
     full = write_run(run, out)
     assert all(p.exists() for p in full.files.values())
     assert {p.name for p in (out / "figures").rglob("*.png")} >= {"touchdown.png", "residuals.png"}
+
+
+@pytest.mark.statistical
+def test_truth_check_reports_the_half_step_difference_of_the_runs_own_truth(tmp_path, capsys):
+    """nominal seed 7 (converged in the study): result.json's truth_check is the angle
+    between the run's truth and an independent settle of the same touchdown at half the
+    step; the summary says converged; exit 0."""
+    from lmatt_sim.surface.simulate import simulate_touchdown
+    from lmatt_sim.surface.truth_check import angle_deg
+    from estimators.conventions import C_BL_from_alpha
+    code, out, err = run_cli(["run", "nominal", "--seed", "7", "--truth-check", "--no-rerun",
+                              "--no-figures", "--out", str(tmp_path / "r")], capsys)
+    assert code == 0, err
+    doc = json.loads((tmp_path / "r" / "result.json").read_text())
+    check = doc["truth_check"]
+    assert check["status"] == "converged" and check["diff_deg"] <= 0.01
+    sc = load_scenario("nominal")
+    half = sc.model_copy(update={"physics": sc.physics.model_copy(
+        update={"timestep_s": 0.5 * sc.physics.timestep_s})})
+    _, landed = simulate_touchdown(half, 7)
+    truth = C_BL_from_alpha(np.radians(doc["truth"]["alpha_deg"]))
+    # result.json's α carry ~1e-13 deg of decimal roundoff
+    assert check["diff_deg"] == pytest.approx(angle_deg(truth, landed.C_BL), abs=1e-6)
+    assert "truth check: converged" in out and "truth check:" in err
+
+
+@pytest.mark.parametrize("status, code", [("chaotic", 0), ("not converged", 7), ("failed", 7)])
+def test_a_truth_that_is_not_converged_exits_7_with_every_output(tmp_path, capsys, monkeypatch,
+                                                                  status, code):
+    from lmatt_sim.scenario import run as run_mod
+    from lmatt_sim.surface.truth_check import TruthCheck
+    extra = ({"error": "DidNotSettleError: still sliding"} if status == "failed" else
+             dict(diff_deg=0.23, spread_deg=0.07, shift_deg=0.2, p_value=0.008,
+                  cloud_sizes=[5, 5], perturbed_failed=0, diff_quarter_deg=0.24))
+    fake = TruthCheck(status=status, timestep_s=5e-4, tolerance_deg=0.01, **extra)
+    monkeypatch.setattr(run_mod, "check_run_truth", lambda *a, **k: fake)
+    got, out, err = run_cli(["run", "nominal", "--truth-check", "--no-rerun", "--no-figures",
+                             "--out", str(tmp_path / "r")], capsys)
+    assert got == code
+    doc = json.loads((tmp_path / "r" / "result.json").read_text())
+    assert doc["truth_check"]["status"] == status
+    line = {"chaotic": "truth check: chaotic", "not converged": "truth check: NOT CONVERGED",
+            "failed": "truth check: FAILED"}[status]
+    assert line in out
+    if code:
+        assert f"the settled truth is {status}" in err.splitlines()[-1]

@@ -172,6 +172,11 @@ def run_sections(doc: dict, touchdown=None, features=(), figures: dict | None = 
         pl = truth["post_landing"]
         blocks.append(f"At mission time {pl['time_s']:g} s the soil yields by {pl['sink_depth_m'] * 100:.1f} cm "
                       f"and the attitude changes by {pl['attitude_change_deg']:.3f}°.")
+    if "truth_check" in doc:            # lmatt run --truth-check
+        from ..surface.truth_check import TruthCheck
+        from .summary import format_truth_check
+        line = format_truth_check(TruthCheck(**doc["truth_check"])).replace("truth check: ", "", 1)
+        blocks.append(f"Truth check: {line}.")
     secs.append(Section(td.title, tuple(blocks), tuple(touchdown_figures)))
     for e in doc["estimates"]:
         secs.append(estimate_section(e, tuple(figures.get(e["name"], ()))))

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from estimators.attitude.diagnosis import number
 
-__all__ = ["format_run_summary"]
+__all__ = ["format_run_summary", "format_truth_check"]
 
 _SOURCES = {"rr_noise": "RR noise", "gravity": "gravity", "rr_bias": "RR bias",
             "time_tag": "time tags", "csm_position": "CSM ephemeris", "lm_vector": "LM vector"}
@@ -53,6 +53,26 @@ def _estimate_block(e) -> list[str]:
     return lines
 
 
+def format_truth_check(check) -> str:
+    """One line on the settled truth's convergence verdict (``lmatt run --truth-check``)."""
+    step = f"{1e3 * check.timestep_s:g} ms"
+    if check.status == "converged":
+        return (f"truth check: converged: halving the {step} step moves the attitude by "
+                f"{check.diff_deg:.4f} deg (tolerance {check.tolerance_deg:g})")
+    if check.status == "chaotic":
+        return (f"truth check: chaotic: starts 1e-4 m/s apart settle up to {check.spread_deg:.3f} "
+                f"deg apart, and halving the {step} step draws from the same outcomes (shift "
+                f"{check.shift_deg:.3f} deg, p = {check.p_value:.2f}); the truth is known to "
+                f"{check.spread_deg:.3f} deg")
+    if check.status == "failed":
+        return f"truth check: FAILED: {check.error}"
+    q = ("" if check.diff_quarter_deg is None else
+         f"; half against quarter step {check.diff_quarter_deg:.3f} deg")
+    return (f"truth check: NOT CONVERGED: halving the {step} step moves the attitude by "
+            f"{check.diff_deg:.3f} deg, beyond what the start changes (shift {check.shift_deg:.3f} "
+            f"deg, p = {check.p_value:.3f}){q}")
+
+
 def format_run_summary(run) -> str:
     """A few lines for people; the numbers are those of ``result.json``."""
     truth = run.simulation.truth
@@ -75,6 +95,9 @@ def format_run_summary(run) -> str:
     if truth.post_landing is not None:
         lines.append(f"  post-landing settling at t = {truth.move_time_s:g} s changed the attitude "
                      f"by {math.degrees(truth.post_landing.attitude_change_rad):.3f} deg")
+    check = getattr(run, "truth_check", None)
+    if check is not None:
+        lines.append("  " + format_truth_check(check))
     for e in run.estimates:
         lines += _estimate_block(e)
     if run.files:

@@ -25,9 +25,10 @@ from .. import version
 from ..estimate import result_to_json, run_estimate
 from ..io.progress import Progress
 from ..surface.simulate import SimulationResult, simulate
+from ..surface.truth_check import TruthCheck
 from .file import EstimateConfig, Scenario
 
-__all__ = ["EstimateOutcome", "RunResult", "run_scenario", "RESULT_FORMAT"]
+__all__ = ["EstimateOutcome", "RunResult", "run_scenario", "check_run_truth", "RESULT_FORMAT"]
 
 RESULT_FORMAT = "lmatt-run-result/1"
 
@@ -79,6 +80,7 @@ class RunResult:
     estimates: tuple[EstimateOutcome, ...]
     timings_s: dict[str, float]
     files: dict[str, Path] = field(default_factory=dict)
+    truth_check: TruthCheck | None = None
 
     @property
     def ok(self) -> bool:
@@ -96,7 +98,7 @@ class RunResult:
             "truth": self.simulation.truth.summary(),
             "estimates": [_estimate_json(e) for e in self.estimates],
             "ok": self.ok,
-        }
+        } | ({} if self.truth_check is None else {"truth_check": self.truth_check.to_json()})
 
     def rows(self) -> list[dict]:
         """One flat row per estimate (for tables and sweeps); angles in degrees."""
@@ -167,9 +169,43 @@ def _judge(cfg: EstimateConfig, res: AttitudeResult, sim: SimulationResult) -> E
     return EstimateOutcome(cfg, res, truth, err, total, nees, int(axes.size))
 
 
+def check_run_truth(scenario: Scenario, seed: int, sim: SimulationResult, *,
+                    progress: bool = False, jobs: int | None = None) -> TruthCheck:
+    """Is the run's settled truth converged?  The verdict of
+    :func:`~lmatt_sim.surface.truth_check.check_truth` on the run's own touchdown, with
+    its settle as the reference: one more settle at half the step, up to nine more (the
+    perturbed starts, the quarter step) when it moved; ``jobs`` processes (default: up
+    to 2, the cores this process may use)."""
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ..surface.truth_check import Settled, TouchdownCase, check_truth
+
+    landed = sim.truth.landed
+    cfg = scenario.simulation()
+    ref = Settled(landed.C_BL, np.degrees(landed.alpha_rad), float(landed.touchdown.settle_time_s),
+                  float(sim.timings_s.get("settle", 0.0)), int(landed.steps))
+    jobs = jobs or max(1, min(2, len(os.sched_getaffinity(0))))
+    stages = ("half step", "perturbed starts", "quarter step")
+    with Progress(len(stages), "truth check", enabled=progress) as prog, \
+            ProcessPoolExecutor(max_workers=jobs) as pool:
+        started = []
+
+        def stage(name: str) -> None:        # told before each stage: the one before is done
+            prog.update(1 if started else 0, note=name)
+            started.append(name)
+        check = check_truth(TouchdownCase(cfg, seed), cfg.physics.timestep_s, map=pool.map,
+                            reference=ref, on_stage=stage)
+        prog.update(len(stages) - prog.count, note=check.status)
+    return check
+
+
 def run_scenario(scenario: Scenario, seed: int | None = None, *, name: str = "scenario",
-                 source: str = "", progress: bool = False, settle_cache=None) -> RunResult:
-    """Run ``scenario`` (with ``seed``, default the scenario's) end to end, in memory.
+                 source: str = "", progress: bool = False, settle_cache=None,
+                 check_truth: bool = False) -> RunResult:
+    """Run ``scenario`` (with ``seed``, default the scenario's) end to end, in memory;
+    with ``check_truth``, the settled truth's convergence verdict too
+    (:func:`check_run_truth`, ``RunResult.truth_check``).
 
     Raises :class:`~lmatt_sim.io.errors.SimulationError` when the simulation fails (the LM
     did not settle, a MuJoCo warning, a pass without trackable frames).  Write the outputs
@@ -188,4 +224,10 @@ def run_scenario(scenario: Scenario, seed: int | None = None, *, name: str = "sc
             outcomes.append(_judge(cfg, res, sim))
             prog.update(note=f"{cfg.name}: {res.status.value}")
     timings["estimation"] = time.perf_counter() - t0
-    return RunResult(scenario, name, source, seed, sim, tuple(outcomes), timings)
+    check = None
+    if check_truth:
+        t0 = time.perf_counter()
+        check = check_run_truth(scenario, seed, sim, progress=progress)
+        timings["truth check"] = time.perf_counter() - t0
+    return RunResult(scenario, name, source, seed, sim, tuple(outcomes), timings,
+                     truth_check=check)
