@@ -3,15 +3,15 @@
 The convergence study (``convergence_study.py``) finds cases whose settled attitude at
 the default step and at half of it differ by more than 0.01°.  This study lands the same
 cases with the secondary struts' viscous damping (``secondary_<leg>_<side>`` tendons,
-500 N s/m as shipped) set to other values, at both steps, and prints the difference per
-case and damping:
+500 N s/m as shipped) and Coulomb friction (600 N as shipped) set to other values, at
+both steps, and prints the difference per case and damping:
 
     python benchmarks/gear_damping_study.py [--damping 500,5000,15000]
-        [--frictionloss 0] [--cases crater_rim:0,nominal:6,...] [--jobs 2] [--out rows.json]
+        [--frictionloss 600] [--cases crater_rim:0,nominal:6,...] [--jobs 2] [--out rows.json]
 
-The damping (and, with ``--frictionloss``, a Coulomb friction in the same tendons, N) is
-changed in the compiled model (``mjModel.tendon_damping``, ``tendon_frictionloss``) before
-the descent starts; nothing else differs from ``lmatt run``.  Default cases: 18 of the
+The damping and friction are changed in the compiled model (``mjModel.tendon_damping``,
+``tendon_frictionloss``, and ``tendon_springyield`` so that the crush loads stay Rogers')
+before the descent starts; nothing else differs from ``lmatt run``.  Default cases: 18 of the
 convergence study's (seeds 0–19) — every case an earlier version of that study found not
 converged or unsettled, five it found chaotic, and two converged ones (nominal 0,
 gravity_mode 0).  The case ``rock:0`` is the construction of
@@ -42,11 +42,22 @@ DEFAULT_CASES = ("rock:0,crater_rim:0,boulder_field:2,nominal:6,gravity_mode:8,d
                  "two_passes_settling:4,nominal:0,gravity_mode:0,crater_rim:5")
 
 
+#: Rogers' secondary-strut crush loads (N): the tension stage and compression
+TENSION_N, COMPRESSION_N = 2224.0, 20017.0
+
+
 def set_secondaries(damping_n_s_m: float, frictionloss_n: float, lander) -> None:
-    """Damping and Coulomb friction of the secondary struts in ``lander``'s compiled model."""
+    """Damping and Coulomb friction of the secondary struts in ``lander``'s compiled model;
+    the springs' yield moves with the friction so that the crush loads (yield force plus
+    friction) stay Rogers' 2.2 kN in tension and 20.0 kN in compression."""
+    m = lander.model
     ids = lander.vehicle.secondary.ravel()
-    lander.model.tendon_damping[ids] = damping_n_s_m
-    lander.model.tendon_frictionloss[ids] = frictionloss_n
+    comp = np.array([m.tendon(f"{m.tendon(int(t)).name}_compression").id for t in ids])
+    m.tendon_damping[ids] = damping_n_s_m
+    m.tendon_frictionloss[ids] = frictionloss_n
+    # crush load = k · yield + friction
+    m.tendon_springyield[ids] = (TENSION_N - frictionloss_n) / m.tendon_stiffness[ids]
+    m.tendon_springyield[comp] = (COMPRESSION_N - frictionloss_n) / m.tendon_stiffness[comp]
 
 
 def settle(name: str, seed: int, timestep_s: float, damping_n_s_m: float,
@@ -127,8 +138,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0],
                                  formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     ap.add_argument("--damping", default="500,5000,15000", help="N s/m, comma-separated")
-    ap.add_argument("--frictionloss", type=float, default=0.0,
-                    help="Coulomb friction in the secondary struts, N (0 as shipped)")
+    ap.add_argument("--frictionloss", type=float, default=600.0,
+                    help="Coulomb friction in the secondary struts, N (600 as shipped)")
     ap.add_argument("--cases", default=DEFAULT_CASES,
                     help="scenario:seed, comma-separated; 'rock:0' is the footpad-on-a-rock test")
     ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes")

@@ -257,7 +257,9 @@ def test_a_leg_touching_a_rim_lightly_does_not_keep_the_lm_from_rest():
     """crater_rim's LM on the patch of seed 1: one pad ends touching the rim with a few tens
     of newtons (under 1 % of the pads' total) and its strut keeps sliding at ~1e-4 m/s, while
     the LM stands on the other three.  It comes to rest (it did not when every strut's
-    speed counted), and a rest taken again 2 s later is the same attitude within 1e-4°."""
+    speed counted), and a rest taken again 2 s later is the same attitude within what the
+    criterion allows: its angular-speed limit over 2 s (2e-5 rad/s × 2 s = 0.0023°, a
+    quarter of the truth's 0.01° tolerance)."""
     from lmatt_sim.scenario.file import load_scenario
     from lmatt_sim.surface.simulate import simulate_touchdown
     sc = load_scenario("crater_rim")
@@ -274,4 +276,4 @@ def test_a_leg_touching_a_rim_lightly_does_not_keep_the_lm_from_rest():
     lander.restore(landed.state)
     lander.advance(2.0, "after rest")
     moved = rotation_angle(landed.C_B_ENU, lander.landed_state().C_B_ENU)
-    assert math.degrees(moved) < 1e-4
+    assert moved <= sc.settling.to_spec().angular_speed_rad_s * 2.0

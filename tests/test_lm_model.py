@@ -151,9 +151,12 @@ def test_dimensions_and_mass_properties_match_the_readme():
             t1 = m.tendon(f"secondary_{leg}_{side}").id
             t2 = m.tendon(f"secondary_{leg}_{side}_tension2").id
             tc = m.tendon(f"secondary_{leg}_{side}_compression").id
-            assert m.tendon_stiffness[t1] * m.tendon_springyield[t1] == pytest.approx(2224.0)
+            # a crush load is the springs' yield force plus the strut's Coulomb friction
+            f = m.tendon_frictionloss[t1]
+            assert f == pytest.approx(600.0) and m.tendon_frictionloss[[t2, tc]].max() == 0.0
+            assert m.tendon_stiffness[t1] * m.tendon_springyield[t1] + f == pytest.approx(2224.0)
             assert m.tendon_stiffness[t2] * m.tendon_springyield[t2] == pytest.approx(22241.0 - 2224.0)
-            assert m.tendon_stiffness[tc] * m.tendon_springyield[tc] == pytest.approx(20017.0)
+            assert m.tendon_stiffness[tc] * m.tendon_springyield[tc] + f == pytest.approx(20017.0)
             L0 = m.tendon_lengthspring[t1][1]
             assert m.tendon_range[t1] == pytest.approx([L0 - 0.305, L0 + 0.407])
     for leg in ("right", "aft", "left"):

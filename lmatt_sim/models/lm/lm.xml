@@ -278,73 +278,77 @@
       <joint joint="strut_forward" coef="1"/></fixed>
     <fixed name="primary_forward_stage2" class="honeycomb" springlength="-1 0.254" stiffness="4.4682e+06">
       <joint joint="strut_forward" coef="1"/></fixed>
-    <!-- forward: secondary struts, tension 2 224 N for 0.102 m then 22 241 N; compression 20 017 N -->
+    <!-- forward: secondary struts, tension 2 224 N for 0.102 m then 22 241 N; compression 20 017 N;
+         each load is its springs' yield force plus the strut's 600 N friction -->
     <spatial name="secondary_forward_left" class="honeycomb" springlength="0.372019 1.372019"
-             stiffness="444800" damping="500" range="1.067019 1.779019"><site site="junction_forward"/><site site="secondary_forward_left_root"/></spatial>
+             stiffness="444800" springyield="0.003651079" damping="500" frictionloss="600" solreffriction="0.004 1" range="1.067019 1.779019"><site site="junction_forward"/><site site="secondary_forward_left_root"/></spatial>
     <spatial name="secondary_forward_left_tension2" class="honeycomb" springlength="0.372019 1.474019"
              stiffness="4.0034e+06"><site site="junction_forward"/><site site="secondary_forward_left_root"/></spatial>
     <spatial name="secondary_forward_left_compression" class="honeycomb" springlength="1.372019 2.372019"
-             stiffness="4.0034e+06"><site site="junction_forward"/><site site="secondary_forward_left_root"/></spatial>
+             stiffness="4.0034e+06" springyield="0.004850127"><site site="junction_forward"/><site site="secondary_forward_left_root"/></spatial>
     <spatial name="secondary_forward_right" class="honeycomb" springlength="0.372019 1.372019"
-             stiffness="444800" damping="500" range="1.067019 1.779019"><site site="junction_forward"/><site site="secondary_forward_right_root"/></spatial>
+             stiffness="444800" springyield="0.003651079" damping="500" frictionloss="600" solreffriction="0.004 1" range="1.067019 1.779019"><site site="junction_forward"/><site site="secondary_forward_right_root"/></spatial>
     <spatial name="secondary_forward_right_tension2" class="honeycomb" springlength="0.372019 1.474019"
              stiffness="4.0034e+06"><site site="junction_forward"/><site site="secondary_forward_right_root"/></spatial>
     <spatial name="secondary_forward_right_compression" class="honeycomb" springlength="1.372019 2.372019"
-             stiffness="4.0034e+06"><site site="junction_forward"/><site site="secondary_forward_right_root"/></spatial>
+             stiffness="4.0034e+06" springyield="0.004850127"><site site="junction_forward"/><site site="secondary_forward_right_root"/></spatial>
     <!-- left: primary strut, two stages (20 017 N for 0.254 m, then 42 358 N) -->
     <fixed name="primary_left_stage1" class="honeycomb" springlength="-1 0" stiffness="4.0034e+06">
       <joint joint="strut_left" coef="1"/></fixed>
     <fixed name="primary_left_stage2" class="honeycomb" springlength="-1 0.254" stiffness="4.4682e+06">
       <joint joint="strut_left" coef="1"/></fixed>
-    <!-- left: secondary struts, tension 2 224 N for 0.102 m then 22 241 N; compression 20 017 N -->
+    <!-- left: secondary struts, tension 2 224 N for 0.102 m then 22 241 N; compression 20 017 N;
+         each load is its springs' yield force plus the strut's 600 N friction -->
     <spatial name="secondary_left_left" class="honeycomb" springlength="0.372019 1.372019"
-             stiffness="444800" damping="500" range="1.067019 1.779019"><site site="junction_left"/><site site="secondary_left_left_root"/></spatial>
+             stiffness="444800" springyield="0.003651079" damping="500" frictionloss="600" solreffriction="0.004 1" range="1.067019 1.779019"><site site="junction_left"/><site site="secondary_left_left_root"/></spatial>
     <spatial name="secondary_left_left_tension2" class="honeycomb" springlength="0.372019 1.474019"
              stiffness="4.0034e+06"><site site="junction_left"/><site site="secondary_left_left_root"/></spatial>
     <spatial name="secondary_left_left_compression" class="honeycomb" springlength="1.372019 2.372019"
-             stiffness="4.0034e+06"><site site="junction_left"/><site site="secondary_left_left_root"/></spatial>
+             stiffness="4.0034e+06" springyield="0.004850127"><site site="junction_left"/><site site="secondary_left_left_root"/></spatial>
     <spatial name="secondary_left_right" class="honeycomb" springlength="0.372019 1.372019"
-             stiffness="444800" damping="500" range="1.067019 1.779019"><site site="junction_left"/><site site="secondary_left_right_root"/></spatial>
+             stiffness="444800" springyield="0.003651079" damping="500" frictionloss="600" solreffriction="0.004 1" range="1.067019 1.779019"><site site="junction_left"/><site site="secondary_left_right_root"/></spatial>
     <spatial name="secondary_left_right_tension2" class="honeycomb" springlength="0.372019 1.474019"
              stiffness="4.0034e+06"><site site="junction_left"/><site site="secondary_left_right_root"/></spatial>
     <spatial name="secondary_left_right_compression" class="honeycomb" springlength="1.372019 2.372019"
-             stiffness="4.0034e+06"><site site="junction_left"/><site site="secondary_left_right_root"/></spatial>
+             stiffness="4.0034e+06" springyield="0.004850127"><site site="junction_left"/><site site="secondary_left_right_root"/></spatial>
     <!-- aft: primary strut, two stages (20 017 N for 0.254 m, then 42 358 N) -->
     <fixed name="primary_aft_stage1" class="honeycomb" springlength="-1 0" stiffness="4.0034e+06">
       <joint joint="strut_aft" coef="1"/></fixed>
     <fixed name="primary_aft_stage2" class="honeycomb" springlength="-1 0.254" stiffness="4.4682e+06">
       <joint joint="strut_aft" coef="1"/></fixed>
-    <!-- aft: secondary struts, tension 2 224 N for 0.102 m then 22 241 N; compression 20 017 N -->
+    <!-- aft: secondary struts, tension 2 224 N for 0.102 m then 22 241 N; compression 20 017 N;
+         each load is its springs' yield force plus the strut's 600 N friction -->
     <spatial name="secondary_aft_left" class="honeycomb" springlength="0.372019 1.372019"
-             stiffness="444800" damping="500" range="1.067019 1.779019"><site site="junction_aft"/><site site="secondary_aft_left_root"/></spatial>
+             stiffness="444800" springyield="0.003651079" damping="500" frictionloss="600" solreffriction="0.004 1" range="1.067019 1.779019"><site site="junction_aft"/><site site="secondary_aft_left_root"/></spatial>
     <spatial name="secondary_aft_left_tension2" class="honeycomb" springlength="0.372019 1.474019"
              stiffness="4.0034e+06"><site site="junction_aft"/><site site="secondary_aft_left_root"/></spatial>
     <spatial name="secondary_aft_left_compression" class="honeycomb" springlength="1.372019 2.372019"
-             stiffness="4.0034e+06"><site site="junction_aft"/><site site="secondary_aft_left_root"/></spatial>
+             stiffness="4.0034e+06" springyield="0.004850127"><site site="junction_aft"/><site site="secondary_aft_left_root"/></spatial>
     <spatial name="secondary_aft_right" class="honeycomb" springlength="0.372019 1.372019"
-             stiffness="444800" damping="500" range="1.067019 1.779019"><site site="junction_aft"/><site site="secondary_aft_right_root"/></spatial>
+             stiffness="444800" springyield="0.003651079" damping="500" frictionloss="600" solreffriction="0.004 1" range="1.067019 1.779019"><site site="junction_aft"/><site site="secondary_aft_right_root"/></spatial>
     <spatial name="secondary_aft_right_tension2" class="honeycomb" springlength="0.372019 1.474019"
              stiffness="4.0034e+06"><site site="junction_aft"/><site site="secondary_aft_right_root"/></spatial>
     <spatial name="secondary_aft_right_compression" class="honeycomb" springlength="1.372019 2.372019"
-             stiffness="4.0034e+06"><site site="junction_aft"/><site site="secondary_aft_right_root"/></spatial>
+             stiffness="4.0034e+06" springyield="0.004850127"><site site="junction_aft"/><site site="secondary_aft_right_root"/></spatial>
     <!-- right: primary strut, two stages (20 017 N for 0.254 m, then 42 358 N) -->
     <fixed name="primary_right_stage1" class="honeycomb" springlength="-1 0" stiffness="4.0034e+06">
       <joint joint="strut_right" coef="1"/></fixed>
     <fixed name="primary_right_stage2" class="honeycomb" springlength="-1 0.254" stiffness="4.4682e+06">
       <joint joint="strut_right" coef="1"/></fixed>
-    <!-- right: secondary struts, tension 2 224 N for 0.102 m then 22 241 N; compression 20 017 N -->
+    <!-- right: secondary struts, tension 2 224 N for 0.102 m then 22 241 N; compression 20 017 N;
+         each load is its springs' yield force plus the strut's 600 N friction -->
     <spatial name="secondary_right_left" class="honeycomb" springlength="0.372019 1.372019"
-             stiffness="444800" damping="500" range="1.067019 1.779019"><site site="junction_right"/><site site="secondary_right_left_root"/></spatial>
+             stiffness="444800" springyield="0.003651079" damping="500" frictionloss="600" solreffriction="0.004 1" range="1.067019 1.779019"><site site="junction_right"/><site site="secondary_right_left_root"/></spatial>
     <spatial name="secondary_right_left_tension2" class="honeycomb" springlength="0.372019 1.474019"
              stiffness="4.0034e+06"><site site="junction_right"/><site site="secondary_right_left_root"/></spatial>
     <spatial name="secondary_right_left_compression" class="honeycomb" springlength="1.372019 2.372019"
-             stiffness="4.0034e+06"><site site="junction_right"/><site site="secondary_right_left_root"/></spatial>
+             stiffness="4.0034e+06" springyield="0.004850127"><site site="junction_right"/><site site="secondary_right_left_root"/></spatial>
     <spatial name="secondary_right_right" class="honeycomb" springlength="0.372019 1.372019"
-             stiffness="444800" damping="500" range="1.067019 1.779019"><site site="junction_right"/><site site="secondary_right_right_root"/></spatial>
+             stiffness="444800" springyield="0.003651079" damping="500" frictionloss="600" solreffriction="0.004 1" range="1.067019 1.779019"><site site="junction_right"/><site site="secondary_right_right_root"/></spatial>
     <spatial name="secondary_right_right_tension2" class="honeycomb" springlength="0.372019 1.474019"
              stiffness="4.0034e+06"><site site="junction_right"/><site site="secondary_right_right_root"/></spatial>
     <spatial name="secondary_right_right_compression" class="honeycomb" springlength="1.372019 2.372019"
-             stiffness="4.0034e+06"><site site="junction_right"/><site site="secondary_right_right_root"/></spatial>
+             stiffness="4.0034e+06" springyield="0.004850127"><site site="junction_right"/><site site="secondary_right_right_root"/></spatial>
   </tendon>
 
   <actuator>
