@@ -5,7 +5,7 @@ verdict of :func:`lmatt_sim.surface.truth_check.check_truth` (its docstring has 
 the touchdown is simulated at ``physics.timestep_s`` and at half of it and the settled
 attitudes compared (rotation angle between them, and per α component); a case that differs
 by more than 0.01° is landed from four perturbed starts at each step (descent rate
-±1e-4 m/s, start ±1 mm east), and is "chaotic" when the start moves it more than the
+±1 mm/s, start ±1 cm east), and is "chaotic" when the start moves it more than the
 tolerance and the two steps' clouds of outcomes are indistinguishable (exact permutation
 test on the shift of their mean attitudes, p ≥ 0.05) — the start decides the outcome, the
 step only draws another sample of it; otherwise "not converged", and settled at a

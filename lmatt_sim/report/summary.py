@@ -60,8 +60,8 @@ def format_truth_check(check) -> str:
         return (f"truth check: converged: halving the {step} step moves the attitude by "
                 f"{check.diff_deg:.4f} deg (tolerance {check.tolerance_deg:g})")
     if check.status == "chaotic":
-        return (f"truth check: chaotic: starts 1e-4 m/s apart settle up to {check.spread_deg:.3f} "
-                f"deg apart, and halving the {step} step draws from the same outcomes (shift "
+        return (f"truth check: chaotic: starts 1 mm/s and 1 cm apart settle up to "
+                f"{check.spread_deg:.3f} deg from their mean, and halving the {step} step draws from the same outcomes (shift "
                 f"{check.shift_deg:.3f} deg, p = {check.p_value:.2f}); the truth is known to "
                 f"{check.spread_deg:.3f} deg")
     if check.status == "failed":

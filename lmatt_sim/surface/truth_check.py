@@ -7,8 +7,11 @@ again:
 1. **Half the step.**  Δ = angle(C_BL(dt), C_BL(dt/2)), by composing the rotations.
    Δ ≤ ``tolerance_deg`` (0.01°, a tenth of the estimator's accuracy) → ``converged``.
 2. **Start sensitivity.**  Otherwise four perturbed starts at each step (descent rate
-   ±1e-4 m/s, start ±1 mm east: far below how well a descent's state is ever known) give
-   two clouds of up to five attitudes each.  ``spread_deg`` is the largest angle of an
+   ±1 mm/s, start ±1 cm east: ten times finer than the 0.01 m/s to which the scenarios'
+   touchdown rates are given, and far below how well a descent's state is known) give
+   two clouds of up to five attitudes each.  (At ±0.1 mm/s and ±1 mm the clouds of several sensitive cases
+   stayed around their own start — each cloud a neighbourhood, not a sample of the
+   outcomes — and the test below then compared two neighbourhoods: docs/lander.md.)  ``spread_deg`` is the largest angle of an
    attitude from its cloud's mean (the chordal L2 mean); ``shift_deg`` the angle between
    the two means and ``p_value`` its exact permutation p-value (the fraction of all
    splits of the pooled attitudes into groups of the clouds' sizes whose means are at
@@ -52,8 +55,8 @@ __all__ = ["TOLERANCE_DEG", "PERTURB_M_S", "PERTURB_M", "SIGNIFICANCE", "PERTURB
 #: Largest change of the settled attitude (deg) for a converged truth.
 TOLERANCE_DEG = 0.01
 #: Start perturbations: descent rate (m/s) and start position east (m).
-PERTURB_M_S = 1e-4
-PERTURB_M = 1e-3
+PERTURB_M_S = 1e-3
+PERTURB_M = 1e-2
 #: (descent-rate change m/s, east change m) of the four perturbed starts.
 PERTURBATIONS = ((-PERTURB_M_S, 0.0), (PERTURB_M_S, 0.0), (0.0, -PERTURB_M), (0.0, PERTURB_M))
 #: Permutation-test level below which the timestep is said to move the outcome.
@@ -199,12 +202,13 @@ def _attempt(case: TouchdownCase, args: tuple) -> Settled | str:
 
 def check_truth(case: TouchdownCase, timestep_s: float, *, map: Callable = map,
                 reference: Settled | None = None, tolerance_deg: float = TOLERANCE_DEG,
-                significance: float = SIGNIFICANCE,
+                significance: float = SIGNIFICANCE, perturbations=PERTURBATIONS,
                 on_stage: Callable[[str], None] | None = None) -> TruthCheck:
     """The verdict on ``case`` settled at ``timestep_s`` (module docstring).  ``map``
     runs a group of settles (the builtin, or a process pool's); ``reference`` is the
     settle at ``timestep_s`` when it is already known (a run's own truth: then the check
-    is about that very state); ``on_stage`` is told each stage's name before it runs."""
+    is about that very state); ``perturbations`` the (descent-rate m/s, east m) changes of
+    the perturbed starts; ``on_stage`` is told each stage's name before it runs."""
     attempt = functools.partial(_attempt, case)
     tell = on_stage or (lambda _s: None)
     dt = float(timestep_s)
@@ -227,9 +231,9 @@ def check_truth(case: TouchdownCase, timestep_s: float, *, map: Callable = map,
         return TruthCheck(**{**base, "status": "converged"})
 
     tell("perturbed starts")
-    jobs = [(h * dt, dv, de) for h in (1.0, 0.5) for dv, de in PERTURBATIONS]
+    jobs = [(h * dt, dv, de) for h in (1.0, 0.5) for dv, de in perturbations]
     out = list(map(attempt, jobs))
-    k = len(PERTURBATIONS)
+    k = len(perturbations)
     clouds = [[s0.C_BL] + [s.C_BL for s in out[:k] if not isinstance(s, str)],
               [s1.C_BL] + [s.C_BL for s in out[k:] if not isinstance(s, str)]]
     failed = sum(isinstance(s, str) for s in out)
