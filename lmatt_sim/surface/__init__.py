@@ -11,7 +11,8 @@ Truth (the LM on the Moon in MuJoCo):
   the model, its descent state, the touchdown to rest, and the settled truth with its
   touchdown report; :mod:`.lander` composes them;
 * :mod:`.soil` — the soil yielding under footpads between passes;
-* :mod:`.settle_cache` — settled states shared by the processes of a sweep.
+* :mod:`.settle_cache` — settled states shared by the processes of a sweep;
+* :mod:`.truth_check` — is a settled truth converged (half step, perturbed starts).
 
 Sky and ground: :mod:`.orbit` (the CSM's Keplerian orbit) and :mod:`.msfn` (the ground's
 ephemeris of it, with its error); :mod:`.sensors` — rendezvous radar, IMU gravity (P57),
