@@ -325,16 +325,15 @@ def _cmd_run(args) -> int:
         if not e.as_expected:
             print(f"lmatt run: estimate {e.name}: {e.result.status.value} (expected "
                   f"{e.config.expect}): {e.result.message}", file=sys.stderr)
-    if not run.ok:
-        return EXIT_NO_ATTITUDE
     check = run.truth_check
-    if check is not None and check.status not in ("converged", "chaotic"):
+    truth_bad = check is not None and check.status not in ("converged", "chaotic")
+    if truth_bad:
         print(f"lmatt run: {path}: the settled truth is {check.status}: "
               + (check.error if check.error else
                  f"halving the {1e3 * check.timestep_s:g} ms step moves it by {check.diff_deg:.3f} deg")
               + " (result.json truth_check)", file=sys.stderr)
-        return EXIT_TRUTH
-    return EXIT_OK
+    # an estimate that did not end as expected (3) before a truth not converged (7)
+    return EXIT_NO_ATTITUDE if not run.ok else EXIT_TRUTH if truth_bad else EXIT_OK
 
 
 def _cmd_view(args) -> int:

@@ -12,7 +12,7 @@
   pass in the LM's sky with the RR coverage region, estimate minus truth with 3σ bars;
   ``figures/touchdown.png`` — strokes, pad loads and attitude over the touchdown;
 * ``recording.rrd`` — the rerun recording (:mod:`.recording`; ``lmatt view DIR``);
-* ``timings.json`` — wall time of settle, measurements, estimation and report (everything
+* ``timings.json`` — wall time of settle, measurements, estimation, the truth check (with ``--truth-check``) and report (everything
   this module writes), and the time the figures and the recording took within it.
 
 Outputs are written into a staging directory beside ``out_dir`` and moved into place only

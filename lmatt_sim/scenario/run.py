@@ -228,6 +228,6 @@ def run_scenario(scenario: Scenario, seed: int | None = None, *, name: str = "sc
     if check_truth:
         t0 = time.perf_counter()
         check = check_run_truth(scenario, seed, sim, progress=progress)
-        timings["truth check"] = time.perf_counter() - t0
+        timings["truth_check"] = time.perf_counter() - t0
     return RunResult(scenario, name, source, seed, sim, tuple(outcomes), timings,
                      truth_check=check)
