@@ -1,5 +1,6 @@
 """The settled truth's convergence verdict (lmatt_sim.surface.truth_check), on settles whose
-outcomes are given, so each rule is checked without landing anything; and one real case."""
+outcomes are given, so each rule is checked without landing anything (a real case:
+tests/test_run.py, `lmatt run --truth-check` against an independent half-step landing)."""
 
 from __future__ import annotations
 
@@ -133,15 +134,3 @@ def test_the_shift_test_does_not_depend_on_the_frame_and_is_uniform_under_the_nu
     # binomial(400, 0.05): mean 20, sd 4.4; 4 sd above is 37
     assert (ps < 0.05).sum() <= 37
     assert ps.min() >= 1 / 126 - 1e-12
-
-
-@pytest.mark.statistical
-def test_the_case_lands_as_the_simulation_does():
-    """TouchdownCase.settle at the scenario's step is simulate_touchdown's settle."""
-    from lmatt_sim.scenario.file import load_scenario
-    from lmatt_sim.surface.simulate import simulate_touchdown
-    sc = load_scenario("nominal")
-    _, landed = simulate_touchdown(sc, 3)
-    s = tc.TouchdownCase(sc, 3).settle(sc.physics.timestep_s)
-    assert tc.angle_deg(s.C_BL, landed.C_BL) == 0.0 or np.array_equal(s.C_BL, landed.C_BL)
-    assert s.settle_time_s == landed.touchdown.settle_time_s
