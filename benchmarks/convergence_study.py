@@ -31,23 +31,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from lmatt_sim.surface.truth_check import (PERTURB_M, PERTURB_M_S, TOLERANCE_DEG,  # noqa: F401
-                                           TouchdownCase, angle_deg, check_truth)
-
-
-def _settle(name: str, seed: int, timestep: float | None, dv: float = 0.0,
-            de: float = 0.0, adjust=None):
-    """Settled α (deg), C_BL, settle time, wall time and steps of one case; ``adjust``
-    (a picklable function of the lander) may change the compiled model before the start."""
-    from lmatt_sim.scenario.file import load_scenario
-
-    sc = load_scenario(name)
-    s = TouchdownCase(sc, seed, adjust).settle(sc.physics.timestep_s if timestep is None
-                                               else timestep, dv, de)
-    return s.alpha_deg, s.C_BL, s.settle_time_s, s.wall_s, s.steps
-
-
-_angle_deg = angle_deg
+from lmatt_sim.surface.truth_check import TouchdownCase, check_truth
 
 
 def study_case(args) -> dict:

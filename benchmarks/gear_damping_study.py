@@ -29,12 +29,10 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from functools import partial
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from convergence_study import _angle_deg, _settle  # noqa: E402
+from lmatt_sim.surface.truth_check import TouchdownCase, angle_deg
 
 DEFAULT_CASES = ("rock:0,crater_rim:0,boulder_field:2,nominal:6,gravity_mode:8,degraded_ags:10,"
                  "two_passes_settling:12,degraded_ags:15,boulder_field:16,degraded_ags:16,"
@@ -65,9 +63,10 @@ def settle(name: str, seed: int, timestep_s: float, damping_n_s_m: float,
     """Settled C_BL and settle time of scenario ``name`` on terrain seed ``seed``."""
     if name == "rock":
         return _rock(timestep_s, damping_n_s_m, frictionloss_n)
-    _, C_BL, settle_time_s, _, _ = _settle(
-        name, seed, timestep_s, adjust=partial(set_secondaries, damping_n_s_m, frictionloss_n))
-    return C_BL, settle_time_s
+    from lmatt_sim.scenario.file import load_scenario
+    s = TouchdownCase(load_scenario(name), seed,
+                      partial(set_secondaries, damping_n_s_m, frictionloss_n)).settle(timestep_s)
+    return s.C_BL, s.settle_time_s
 
 
 def _rock(timestep_s: float, damping_n_s_m: float, frictionloss_n: float):
@@ -108,7 +107,7 @@ def study_case(args) -> dict:
         row["error"] = f"{type(exc).__name__}: {exc}"
         row["unsettled"] = type(exc).__name__ == "DidNotSettleError"
         return row
-    row.update(diff_deg=_angle_deg(C0, C1), settle_time_s=t0)
+    row.update(diff_deg=angle_deg(C0, C1), settle_time_s=t0)
     return row
 
 
