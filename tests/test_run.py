@@ -338,3 +338,19 @@ def test_a_truth_that_is_not_converged_exits_7_with_every_output(tmp_path, capsy
     assert line in out
     if code:
         assert f"the settled truth is {status}" in err.splitlines()[-1]
+
+
+def test_a_truth_check_whose_worker_dies_is_a_failed_verdict_not_a_traceback(tmp_path, capsys,
+                                                                             monkeypatch):
+    from concurrent.futures.process import BrokenProcessPool
+    import lmatt_sim.surface.truth_check as tc
+
+    def dies(*a, **k):
+        raise BrokenProcessPool("A process in the process pool was terminated abruptly")
+    monkeypatch.setattr(tc, "check_truth", dies)
+    got, out, err = run_cli(["run", "nominal", "--truth-check", "--no-rerun", "--no-figures",
+                             "--out", str(tmp_path / "r")], capsys)
+    assert got == 7 and "Traceback" not in err
+    assert "a settling process died" in err.splitlines()[-1]
+    doc = json.loads((tmp_path / "r" / "result.json").read_text())
+    assert doc["truth_check"]["status"] == "failed"

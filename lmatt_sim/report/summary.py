@@ -60,7 +60,9 @@ def format_truth_check(check) -> str:
         return (f"truth check: converged: halving the {step} step moves the attitude by "
                 f"{check.diff_deg:.4f} deg (tolerance {check.tolerance_deg:g})")
     if check.status == "chaotic":
-        return (f"truth check: chaotic: starts 1 mm/s and 1 cm apart settle up to "
+        from ..surface.truth_check import PERTURB_M, PERTURB_M_S
+        return (f"truth check: chaotic: starts {1e3 * PERTURB_M_S:g} mm/s and "
+                f"{1e2 * PERTURB_M:g} cm apart settle up to "
                 f"{check.spread_deg:.3f} deg from their mean, and halving the {step} step draws from the same outcomes (shift "
                 f"{check.shift_deg:.3f} deg, p = {check.p_value:.2f}); the truth is known to "
                 f"{check.spread_deg:.3f} deg")

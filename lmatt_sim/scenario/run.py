@@ -178,8 +178,9 @@ def check_run_truth(scenario: Scenario, seed: int, sim: SimulationResult, *,
     to 2, the cores this process may use)."""
     import os
     from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
 
-    from ..surface.truth_check import Settled, TouchdownCase, check_truth
+    from ..surface.truth_check import TOLERANCE_DEG, Settled, TouchdownCase, check_truth
 
     landed = sim.truth.landed
     cfg = scenario.simulation()
@@ -194,8 +195,12 @@ def check_run_truth(scenario: Scenario, seed: int, sim: SimulationResult, *,
         def stage(name: str) -> None:        # told before each stage: the one before is done
             prog.update(1 if started else 0, note=name)
             started.append(name)
-        check = check_truth(TouchdownCase(cfg, seed), cfg.physics.timestep_s, map=pool.map,
-                            reference=ref, on_stage=stage)
+        try:
+            check = check_truth(TouchdownCase(cfg, seed), cfg.physics.timestep_s, map=pool.map,
+                                reference=ref, on_stage=stage)
+        except BrokenProcessPool as exc:     # a worker killed (memory, a signal): a verdict too
+            check = TruthCheck("failed", cfg.physics.timestep_s, TOLERANCE_DEG,
+                               error=f"a settling process died: {exc}")
         prog.update(len(stages) - prog.count, note=check.status)
     return check
 
